@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(hairbench VERSION 0.1.0 LANGUAGES CXX)
+
+# hairbench: ray tracing cubic Bézier hair with the BVH variants of
+# Martinek et al. 2018 and Intel Embree as the baseline. Layout:
+#   core/      curve math, hair models, rays, intersection, BVH build/traversal
+#   variants/  one file per BVH variant, composed from core parts
+#   harness/   the `hairbench` command line
+#   tests/     GoogleTest suites mirroring the tree above
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(HAIRBENCH_NATIVE "Compile for the host CPU (-march=native); the bench preset sets it" OFF)
+option(HAIRBENCH_TESTS "Build the GoogleTest suites" ON)
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4 and the tools
+# package's binaries; its pkg-config file needs neither.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# One float semantics everywhere: no fused multiply-adds behind our back, so
+# the quantizer, the traversal and brute force see bit-identical numbers and a
+# bvh_hash does not depend on the ISA a build targets.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(HAIRBENCH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+file(GLOB_RECURSE HB_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(hb_core STATIC ${HB_CORE_SOURCES})
+target_include_directories(hb_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(hb_core PUBLIC TBB::tbb Threads::Threads)
+
+file(GLOB_RECURSE HB_VARIANT_SOURCES CONFIGURE_DEPENDS variants/*.cpp)
+add_library(hb_variants STATIC ${HB_VARIANT_SOURCES})
+target_link_libraries(hb_variants PUBLIC hb_core embree nlohmann_json::nlohmann_json)
+
+file(GLOB_RECURSE HB_HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
+list(FILTER HB_HARNESS_SOURCES EXCLUDE REGEX ".*/(microbench/.*|main\\.cpp)$")
+add_library(hb_harness STATIC ${HB_HARNESS_SOURCES})
+target_link_libraries(hb_harness PUBLIC hb_variants CLI11::CLI11 PkgConfig::OIIO)
+add_executable(hairbench harness/main.cpp)
+target_link_libraries(hairbench PRIVATE hb_harness)
+
+if(HAIRBENCH_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE HB_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  list(FILTER HB_TEST_SOURCES EXCLUDE REGEX ".*/fuzz/.*")
+  add_executable(hairbench_tests ${HB_TEST_SOURCES})
+  target_link_libraries(hairbench_tests PRIVATE hb_harness GTest::gtest_main)
+  target_compile_definitions(hairbench_tests PRIVATE
+    HB_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    HB_CLI="$<TARGET_FILE:hairbench>")
+  include(GoogleTest)
+  gtest_discover_tests(hairbench_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,326 @@
+#include "core/bvh/binned_sah_builder.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+#include <optional>
+
+#include "core/math/random.h"
+
+namespace hb {
+
+std::vector<BuildPrim> make_build_prims(const std::vector<Curve>& curves, std::span<const SegmentRef> refs) {
+  std::vector<BuildPrim> prims(refs.size());
+  tbb::parallel_for(size_t(0), refs.size(), [&](size_t i) {
+    BuildPrim& p = prims[i];
+    p.ref = refs[i];
+    p.cp = segment_curve(curves[refs[i].curve()], refs[i]);
+    p.box = pad_bounds(bounds(p.cp));
+    Vec3f d = dominant_direction(p.cp);
+    float len = length(d);
+    p.dir = (len > 0.0f && std::isfinite(len)) ? d / len : Vec3f{0, 0, 1};
+  });
+  return prims;
+}
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr unsigned kMaxBins = 32;
+/// Node depth after which splits stop searching and halve (see partition4).
+/// Halving 2^32 primitives takes 16 more 4-wide levels: the traversal stack
+/// (kTraversalStackSize = 256 ≥ 3 · 64 + 1) always suffices.
+constexpr unsigned kMaxSahDepth = 48;
+
+/// A binary split of prims[begin, end) found by one of the candidates.
+struct Split {
+  enum Kind { none, world, hair_space, cluster } kind = none;
+  float cost = kInf;       ///< full SAH of the split: node term + children term
+  int axis = 0, pos = 0;   ///< object splits: left iff bin(centroid[axis]) < pos
+  Box3f centroids;         ///< object splits: centroid bounds the bins span
+  Frame frame[2];          ///< hair space: frame[0] for both; cluster: one per side
+  bool oriented() const { return kind == hair_space || kind == cluster; }
+};
+
+/// A child range while a node is being filled.
+struct Range {
+  uint32_t begin, end;
+  Box3f aabb;
+  std::optional<Frame> frame;  ///< the frame the split that made it was judged in
+  uint32_t size() const { return end - begin; }
+};
+
+class Builder {
+ public:
+  Builder(std::vector<BuildPrim>& prims, const BuilderConfig& cfg) : prims_(prims), cfg_(cfg) {
+    scratch_.resize(prims.size());
+    bins_ = std::clamp(cfg.bins, 2u, kMaxBins);
+  }
+
+  BuildTree run() {
+    BuildTree tree;
+    tree_ = &tree;
+    Range all{0, uint32_t(prims_.size()), world_bounds(0, uint32_t(prims_.size())), std::nullopt};
+    tree.root = build(all, 0);
+    tree.prims.resize(prims_.size());
+    for (size_t i = 0; i < prims_.size(); ++i) tree.prims[i] = prims_[i].ref;
+    return tree;
+  }
+
+ private:
+  std::vector<BuildPrim>& prims_;
+  const BuilderConfig& cfg_;
+  std::vector<Box3f> scratch_;  ///< per-primitive boxes in a candidate frame
+  unsigned bins_;
+  BuildTree* tree_ = nullptr;
+
+  Box3f world_bounds(uint32_t begin, uint32_t end) const {
+    Box3f b;
+    for (uint32_t i = begin; i < end; ++i) b.extend(prims_[i].box);
+    return b;
+  }
+  Box3f frame_bounds(uint32_t begin, uint32_t end, const Frame& f) const {
+    Box3f b;
+    for (uint32_t i = begin; i < end; ++i) b.extend(prim_bounds_in(prims_[i], f));
+    return b;
+  }
+  Rng rng_for(uint32_t begin, uint32_t end, uint64_t salt) const {
+    return Rng(mix64(cfg_.seed ^ mix64((uint64_t(begin) << 32) | end)), salt);
+  }
+  /// Hair space of a random primitive of the range: its dominant direction,
+  /// randomly rotated about it.
+  Frame random_hair_space(Rng& rng, uint32_t begin, uint32_t end) const {
+    const BuildPrim& p = prims_[begin + rng.below(end - begin)];
+    float angle = rng.uniform(0.0f, 2.0f * std::numbers::pi_v<float>);
+    return Frame::from_z(p.dir).rotated_about_z(std::cos(angle), std::sin(angle));
+  }
+
+  int bin_of(const Split& s, const Box3f& box) const {
+    float c = box.center()[s.axis];
+    float lo = s.centroids.lower[s.axis], ext = s.centroids.upper[s.axis] - lo;
+    int b = int((c - lo) * (float(bins_) * 0.99999f / ext));
+    return std::clamp(b, 0, int(bins_) - 1);
+  }
+
+  /// Binned object split over boxes[begin, end) (world boxes or scratch_).
+  template <class BoxOf>
+  Split object_split(uint32_t begin, uint32_t end, BoxOf box_of, Split::Kind kind, float node_cost,
+                     float parent_area) const {
+    Split best;
+    best.kind = kind;
+    Box3f cb;
+    for (uint32_t i = begin; i < end; ++i) cb.extend(box_of(i).center());
+    best.centroids = cb;
+    for (int axis = 0; axis < 3; ++axis) {
+      float ext = cb.upper[axis] - cb.lower[axis];
+      if (!(ext > 0.0f)) continue;
+      std::array<Box3f, kMaxBins> bin_box{};
+      std::array<uint32_t, kMaxBins> bin_n{};
+      Split probe = best;
+      probe.axis = axis;
+      for (uint32_t i = begin; i < end; ++i) {
+        const Box3f b = box_of(i);
+        int k = bin_of(probe, b);
+        bin_box[k].extend(b);
+        ++bin_n[k];
+      }
+      // Sweep: right_cost[k] = A(bins k..B−1) · N(bins k..B−1).
+      std::array<float, kMaxBins> right_cost{};
+      Box3f acc;
+      uint32_t n = 0;
+      for (int k = int(bins_) - 1; k > 0; --k) {
+        acc.extend(bin_box[k]);
+        n += bin_n[k];
+        right_cost[k] = acc.half_area() * float(n);
+      }
+      acc = Box3f{};
+      n = 0;
+      for (unsigned k = 1; k < bins_; ++k) {
+        acc.extend(bin_box[k - 1]);
+        n += bin_n[k - 1];
+        if (n == 0 || n == end - begin) continue;
+        float cost = node_cost * parent_area + cfg_.costs.prim * (acc.half_area() * float(n) + right_cost[k]);
+        if (cost < best.cost) {
+          best.cost = cost;
+          best.axis = axis;
+          best.pos = int(k);
+        }
+      }
+    }
+    if (best.cost == kInf) best.kind = Split::none;
+    return best;
+  }
+
+  /// Similar-orientation clustering (Woop et al. 2014): a random primitive and
+  /// the one most misaligned with it seed two clusters; every primitive joins
+  /// the seed it is more aligned with. Cost from each cluster's bounds in its
+  /// seed's hair space.
+  Split cluster_split(uint32_t begin, uint32_t end, Rng& rng, float parent_area) const {
+    Split s;
+    Vec3f da = prims_[begin + rng.below(end - begin)].dir;
+    uint32_t b = begin;
+    float worst = kInf;
+    for (uint32_t i = begin; i < end; ++i) {
+      float a = std::abs(dot(da, prims_[i].dir));
+      if (a < worst) { worst = a; b = i; }
+    }
+    Vec3f db = prims_[b].dir;
+    s.frame[0] = Frame::from_z(da);
+    s.frame[1] = Frame::from_z(db);
+    Box3f box[2];
+    uint32_t n[2] = {0, 0};
+    for (uint32_t i = begin; i < end; ++i) {
+      int side = in_second_cluster(da, db, prims_[i].dir);
+      box[side].extend(prim_bounds_in(prims_[i], s.frame[side]));
+      ++n[side];
+    }
+    if (n[0] == 0 || n[1] == 0) return s;
+    s.kind = Split::cluster;
+    s.cost = cfg_.costs.obb_node * parent_area +
+             cfg_.costs.prim * (box[0].half_area() * float(n[0]) + box[1].half_area() * float(n[1]));
+    return s;
+  }
+  static int in_second_cluster(Vec3f da, Vec3f db, Vec3f d) {
+    return std::abs(dot(db, d)) > std::abs(dot(da, d)) ? 1 : 0;
+  }
+
+  /// The best binary split of the range among the allowed candidates.
+  Split find_split(const Range& r, bool oriented) {
+    const float area = r.aabb.half_area();
+    Split best = object_split(r.begin, r.end, [&](uint32_t i) { return prims_[i].box; }, Split::world,
+                              cfg_.costs.aabb_node, area);
+    if (!oriented) return best;
+    Rng rng = rng_for(r.begin, r.end, 1);
+    if (cfg_.policy.hair_space_split) {
+      Frame f = random_hair_space(rng, r.begin, r.end);
+      for (uint32_t i = r.begin; i < r.end; ++i) scratch_[i] = prim_bounds_in(prims_[i], f);
+      Split s = object_split(r.begin, r.end, [&](uint32_t i) { return scratch_[i]; }, Split::hair_space,
+                             cfg_.costs.obb_node, area);
+      s.frame[0] = s.frame[1] = f;
+      if (s.cost < best.cost) best = s;
+    }
+    if (cfg_.policy.orientation_clustering) {
+      Split s = cluster_split(r.begin, r.end, rng, area);
+      if (s.cost < best.cost) best = s;
+    }
+    return best;
+  }
+
+  /// Splits r in two; the halves are never empty.
+  std::pair<Range, Range> apply(const Range& r, const Split& s) {
+    BuildPrim* first = prims_.data() + r.begin;
+    BuildPrim* last = prims_.data() + r.end;
+    BuildPrim* mid = first;
+    if (s.kind == Split::world) {
+      mid = std::partition(first, last, [&](const BuildPrim& p) { return bin_of(s, p.box) < s.pos; });
+    } else if (s.kind == Split::hair_space) {
+      mid = std::partition(first, last,
+                           [&](const BuildPrim& p) { return bin_of(s, prim_bounds_in(p, s.frame[0])) < s.pos; });
+    } else if (s.kind == Split::cluster) {
+      mid = std::partition(first, last, [&](const BuildPrim& p) {
+        return in_second_cluster(s.frame[0].vz, s.frame[1].vz, p.dir) == 0;
+      });
+    }
+    if (mid == first || mid == last) mid = first + r.size() / 2;  // no usable split: halve by index
+    uint32_t m = uint32_t(mid - prims_.data());
+    Range left{r.begin, m, world_bounds(r.begin, m), std::nullopt};
+    Range right{m, r.end, world_bounds(m, r.end), std::nullopt};
+    if (s.oriented()) {
+      left.frame = s.frame[0];
+      right.frame = s.frame[1];
+    }
+    return {left, right};
+  }
+
+  /// Up to four children by repeated binary splits of the largest child.
+  /// Past kMaxSahDepth the splits halve by index, which bounds the depth (and
+  /// so the traversal stack) whatever the input.
+  std::vector<Range> partition4(const Range& r, bool oriented, unsigned depth) {
+    std::vector<Range> ranges{r};
+    while (ranges.size() < 4) {
+      int pick = -1;
+      for (int i = 0; i < int(ranges.size()); ++i)
+        if (ranges[i].size() > cfg_.leaf_size &&
+            (pick < 0 || ranges[i].aabb.half_area() > ranges[pick].aabb.half_area()))
+          pick = i;
+      if (pick < 0) break;
+      Range chosen = ranges[pick];
+      auto [left, right] = apply(chosen, depth < kMaxSahDepth ? find_split(chosen, oriented) : Split{});
+      ranges[pick] = left;
+      ranges.insert(ranges.begin() + pick + 1, right);
+    }
+    return ranges;
+  }
+
+  bool all_inner(const std::vector<Range>& ranges) const {
+    return ranges.size() == 4 &&
+           std::all_of(ranges.begin(), ranges.end(), [&](const Range& c) { return c.size() > cfg_.leaf_size; });
+  }
+
+  /// The tightest OBB among the frames we know for the range: the frame its
+  /// split was judged in, its own random hair space, and the world frame.
+  OrientedBox best_obb(const Range& r) const {
+    OrientedBox best{Frame{}, r.aabb};
+    auto consider = [&](const Frame& f) {
+      Box3f b = frame_bounds(r.begin, r.end, f);
+      if (b.half_area() < best.box.half_area()) best = {f, b};
+    };
+    if (r.frame) consider(*r.frame);
+    Rng rng = rng_for(r.begin, r.end, 2);
+    consider(random_hair_space(rng, r.begin, r.end));
+    return best;
+  }
+
+  BuildChild build(const Range& r, unsigned depth) {
+    BuildChild out;
+    out.count = r.size();
+    out.aabb = r.aabb;
+    if (r.size() <= cfg_.leaf_size) {
+      out.leaf = true;
+      out.index = r.begin;
+      return out;
+    }
+    const SplitPolicy& pol = cfg_.policy;
+    std::vector<Range> ranges = partition4(r, pol.oriented_candidates(), depth);
+    // Inner-only OBBs: a node with a leaf child must keep AABBs, so its
+    // children are chosen by world-space splits alone.
+    if (pol.obb == ObbPlacement::inner_only && !all_inner(ranges)) ranges = partition4(r, false, depth);
+    bool obb_allowed = pol.obb == ObbPlacement::anywhere || (pol.obb == ObbPlacement::inner_only && all_inner(ranges));
+
+    uint32_t index = uint32_t(tree_->nodes.size());
+    tree_->nodes.emplace_back();
+    BuildNode node;
+    node.child_count = uint8_t(ranges.size());
+    if (obb_allowed) {
+      // The SAH decides between AABB and OBB children for this node.
+      float area = r.aabb.half_area();
+      float cost_aabb = cfg_.costs.aabb_node * area, cost_obb = cfg_.costs.obb_node * area;
+      for (size_t i = 0; i < ranges.size(); ++i) {
+        node.child[i].obb = best_obb(ranges[i]);
+        cost_aabb += cfg_.costs.prim * ranges[i].aabb.half_area() * float(ranges[i].size());
+        cost_obb += cfg_.costs.prim * node.child[i].obb.box.half_area() * float(ranges[i].size());
+      }
+      node.oriented = cost_obb < cost_aabb;
+    }
+    for (size_t i = 0; i < ranges.size(); ++i) {
+      OrientedBox obb = node.child[i].obb;
+      node.child[i] = build(ranges[i], depth + 1);
+      node.child[i].obb = obb;
+    }
+    tree_->nodes[index] = node;
+    out.index = index;
+    return out;
+  }
+};
+
+}  // namespace
+
+BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const BuilderConfig& config) {
+  BuilderConfig cfg = config;
+  cfg.leaf_size = std::clamp(cfg.leaf_size, 1u, 16u);
+  return Builder(prims, cfg).run();
+}
+
+}  // namespace hb

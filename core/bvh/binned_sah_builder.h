@@ -1,0 +1,39 @@
+// The one builder every variant shares: top-down binned SAH (Wald 2007) that
+// makes a 4-wide tree by binary splits, splitting the child of largest area
+// again until there are four (as Embree's BVHBuilderHair does). At each binary
+// split it searches the candidates the SplitPolicy allows:
+//   (a) object split in world space (AABB children),
+//   (b) object split in hair space (Section 3.2),
+//   (c) similar-orientation clustering (Woop et al. 2014),
+// and per node the SAH decides whether the children keep AABBs or OBBs, where
+// the policy allows OBBs at all. It writes a BuildTree; layouts come after.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/bvh/build_prim.h"
+#include "core/bvh/build_tree.h"
+#include "core/bvh/split_policy.h"
+
+namespace hb {
+
+struct BuilderConfig {
+  /// Most primitives in one leaf (1 … 16). A set this small always becomes a leaf.
+  unsigned leaf_size = 4;
+  /// SAH bins per axis.
+  unsigned bins = 16;
+  /// Which candidates to search and where OBBs may stand.
+  SplitPolicy policy;
+  /// SAH constants (documented at SahCosts).
+  SahCosts costs;
+  /// Seed of every random choice: the hair-space frames and the cluster seeds.
+  /// Each split draws from a generator keyed by (seed, its primitive range), so
+  /// the tree depends on nothing but the input and this seed.
+  uint64_t seed = 1;
+};
+
+/// Builds over `prims`, reordering them into leaf order.
+BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const BuilderConfig& config);
+
+}  // namespace hb

@@ -1,0 +1,41 @@
+// The builder's output, before any layout: 4-wide inner nodes whose children
+// are either inner nodes or leaves (runs of primitives), each child with its
+// world AABB and, where the builder chose oriented bounds, its OBB. A node
+// layout (node_writer.h) turns this into the arrays traversal reads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/curve/segment.h"
+#include "core/math/vec.h"
+
+namespace hb {
+
+/// An OBB: a box in the coordinates of an orthonormal frame.
+struct OrientedBox {
+  Frame frame;
+  Box3f box;  ///< in frame coordinates
+};
+
+struct BuildChild {
+  bool leaf = false;
+  uint32_t index = 0;  ///< inner: index of the BuildNode; leaf: first primitive
+  uint32_t count = 0;  ///< primitives below this child
+  Box3f aabb;          ///< world bounds of the child's primitives
+  OrientedBox obb;     ///< oriented bounds; meaningful when the parent is oriented
+};
+
+struct BuildNode {
+  bool oriented = false;  ///< children's bounds are OBBs (else AABBs)
+  uint8_t child_count = 0;
+  BuildChild child[4];
+};
+
+struct BuildTree {
+  std::vector<BuildNode> nodes;     ///< nodes[root] is the root (when not a leaf)
+  std::vector<SegmentRef> prims;    ///< primitives in leaf order: a leaf is a range of this
+  BuildChild root;                  ///< the whole scene as a child: an inner node or one leaf
+};
+
+}  // namespace hb

@@ -1,0 +1,31 @@
+#include "core/bvh/bvh.h"
+
+namespace hb {
+
+namespace {
+void fnv(uint64_t& h, const void* data, size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+}
+template <class T>
+void fnv_vec(uint64_t& h, const std::vector<T>& v) {
+  uint64_t n = v.size();
+  fnv(h, &n, sizeof n);
+  fnv(h, v.data(), v.size() * sizeof(T));
+}
+}  // namespace
+
+uint64_t Bvh::hash() const {
+  uint64_t h = 0xcbf29ce484222325ull;
+  fnv_vec(h, aabb_nodes);
+  fnv_vec(h, obb_nodes);
+  fnv_vec(h, quant_nodes);
+  fnv_vec(h, leaf_refs);
+  fnv(h, &root, sizeof root);
+  return h;
+}
+
+}  // namespace hb

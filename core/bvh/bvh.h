@@ -1,0 +1,50 @@
+// A finished hierarchy as traversal reads it: one array per node layout, the
+// leaf array of segment references and the original curves. Its memory
+// figures are the sizes of exactly these arrays.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/bvh/nodes.h"
+#include "core/curve/bezier.h"
+#include "core/curve/segment.h"
+
+namespace hb {
+
+/// Bytes by category (Figure 4's colours), all read by traversal.
+struct MemoryBytes {
+  uint64_t aabb = 0;    ///< AABBNode4 array
+  uint64_t quant = 0;   ///< QuantNode4 array
+  uint64_t obb = 0;     ///< OBBNode4 array
+  uint64_t leaf = 0;    ///< SegmentRef array (the leaves)
+  uint64_t curves = 0;  ///< original curves, 64 B each
+  uint64_t total() const { return aabb + quant + obb + leaf + curves; }
+};
+
+struct Bvh {
+  std::vector<AABBNode4> aabb_nodes;
+  std::vector<OBBNode4> obb_nodes;
+  std::vector<QuantNode4> quant_nodes;
+  std::vector<SegmentRef> leaf_refs;
+  std::shared_ptr<const std::vector<Curve>> curves;
+  NodeRef root;
+  Box3f root_box;        ///< world bounds of everything (the root's own box)
+  unsigned levels = 3;   ///< L: a curve is tested as 2^L line pieces
+
+  MemoryBytes memory() const {
+    MemoryBytes m;
+    m.aabb = aabb_nodes.size() * sizeof(AABBNode4);
+    m.quant = quant_nodes.size() * sizeof(QuantNode4);
+    m.obb = obb_nodes.size() * sizeof(OBBNode4);
+    m.leaf = leaf_refs.size() * sizeof(SegmentRef);
+    m.curves = curves ? curves->size() * sizeof(Curve) : 0;
+    return m;
+  }
+  /// FNV-1a over the node arrays, the leaf array and the root reference: the
+  /// same hash means the same tree, byte for byte.
+  uint64_t hash() const;
+};
+
+}  // namespace hb

@@ -1,0 +1,127 @@
+#include "core/bvh/node_writer.h"
+
+namespace hb {
+
+void obb_to_unit_box(const OrientedBox& obb, float m[3][4]) {
+  const Vec3f axes[3] = {obb.frame.vx, obb.frame.vy, obb.frame.vz};
+  const Vec3f lo = obb.box.lower, ext = obb.box.extent();
+  float scale_floor = max_component(max(max(lo, -lo), max(obb.box.upper, -obb.box.upper))) * 0x1p-20f + 0x1p-100f;
+  for (int r = 0; r < 3; ++r) {
+    float e = std::max(ext[r], scale_floor);
+    float inv = 1.0f / e;
+    m[r][0] = axes[r].x * inv;
+    m[r][1] = axes[r].y * inv;
+    m[r][2] = axes[r].z * inv;
+    m[r][3] = -lo[r] * inv;
+  }
+}
+
+namespace {
+
+class Writer {
+ public:
+  Writer(const BuildTree& tree, const LayoutConfig& layout, Bvh& bvh) : tree_(tree), layout_(layout), bvh_(bvh) {}
+
+  /// Algorithm 2 (COMPRESS). The recursive call there passes
+  /// `node.usesAABB == true` as parentUsesOBB; the text and Figure 3 say the
+  /// children of an OBB node stay at full precision, i.e. the flag must be
+  /// "this node uses OBBs". We follow the text. `own_box` is the node's own
+  /// box as its parent stores it (decoded, when the parent is quantized): the
+  /// frame its quantized children are coded in.
+  NodeRef write(const BuildChild& c, bool parent_uses_obb, const Box3f& own_box) {
+    if (c.leaf) return write_leaf(c);
+    const BuildNode& n = tree_.nodes[c.index];
+    if (n.oriented) {
+      uint64_t id = bvh_.obb_nodes.size();
+      bvh_.obb_nodes.emplace_back();
+      OBBNode4 node{};
+      float m[3][4];
+      for (int i = 0; i < 4; ++i) {
+        if (i < n.child_count) {
+          obb_to_unit_box(n.child[i].obb, m);
+        } else {  // empty slot: a box no ray reaches (it is also marked empty)
+          for (auto& row : m) row[0] = row[1] = row[2] = 0.0f, row[3] = 2.0f;
+        }
+        for (int r = 0; r < 3; ++r)
+          for (int k = 0; k < 4; ++k) node.m[r][k][i] = m[r][k];
+        node.child[i] = i < n.child_count ? write(n.child[i], true, n.child[i].aabb) : NodeRef{};
+      }
+      bvh_.obb_nodes[id] = node;
+      return NodeRef::node(NodeType::obb, id);
+    }
+    if (layout_.quantize && !parent_uses_obb) {
+      uint64_t id = bvh_.quant_nodes.size();
+      bvh_.quant_nodes.emplace_back();
+      QuantNode4 node{};
+      Vec3f step{quant_step(own_box.lower.x, own_box.upper.x), quant_step(own_box.lower.y, own_box.upper.y),
+                 quant_step(own_box.lower.z, own_box.upper.z)};
+      for (int i = 0; i < 4; ++i) {
+        if (i >= n.child_count) {
+          node.lower_x[i] = node.lower_y[i] = node.lower_z[i] = 255;
+          node.upper_x[i] = node.upper_y[i] = node.upper_z[i] = 0;
+          node.child[i] = NodeRef{};
+          continue;
+        }
+        const Box3f& b = n.child[i].aabb;
+        node.lower_x[i] = encode_lower(own_box.lower.x, step.x, b.lower.x);
+        node.lower_y[i] = encode_lower(own_box.lower.y, step.y, b.lower.y);
+        node.lower_z[i] = encode_lower(own_box.lower.z, step.z, b.lower.z);
+        node.upper_x[i] = encode_upper(own_box.upper.x, step.x, b.upper.x);
+        node.upper_y[i] = encode_upper(own_box.upper.y, step.y, b.upper.y);
+        node.upper_z[i] = encode_upper(own_box.upper.z, step.z, b.upper.z);
+        // The child's frame is its box as traversal will decode it.
+        node.child[i] = write(n.child[i], false, decode_child_box(node, i, own_box));
+      }
+      bvh_.quant_nodes[id] = node;
+      return NodeRef::node(NodeType::quant, id);
+    }
+    uint64_t id = bvh_.aabb_nodes.size();
+    bvh_.aabb_nodes.emplace_back();
+    AABBNode4 node{};
+    for (int i = 0; i < 4; ++i) {
+      if (i < n.child_count) {
+        node.set_box(i, n.child[i].aabb);
+        node.child[i] = write(n.child[i], false, n.child[i].aabb);
+      } else {
+        node.set_box(i, Box3f{});
+        node.child[i] = NodeRef{};
+      }
+    }
+    bvh_.aabb_nodes[id] = node;
+    return NodeRef::node(NodeType::aabb, id);
+  }
+
+ private:
+  const BuildTree& tree_;
+  const LayoutConfig& layout_;
+  Bvh& bvh_;
+
+  NodeRef write_leaf(const BuildChild& c) {
+    if (c.count == 0) return NodeRef{};
+    uint64_t first = bvh_.leaf_refs.size();
+    for (uint32_t i = 0; i < c.count; ++i) bvh_.leaf_refs.push_back(tree_.prims[c.index + i]);
+    return NodeRef::leaf(first, c.count);
+  }
+};
+
+}  // namespace
+
+Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
+                const LayoutConfig& layout) {
+  Bvh bvh;
+  bvh.curves = std::move(curves);
+  bvh.levels = levels;
+  bvh.root_box = tree.root.aabb;
+  bvh.leaf_refs.reserve(tree.prims.size());
+  // The root has no parent box to be quantized in: it is written as if its
+  // parent used an OBB, i.e. at full precision.
+  bvh.root = Writer(tree, layout, bvh).write(tree.root, true, tree.root.aabb);
+  // Memory figures are array sizes: make them the allocations too.
+  bvh.aabb_nodes.shrink_to_fit();
+  bvh.obb_nodes.shrink_to_fit();
+  bvh.quant_nodes.shrink_to_fit();
+  bvh.leaf_refs.shrink_to_fit();
+  return bvh;
+}
+
+}  // namespace hb

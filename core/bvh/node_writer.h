@@ -1,0 +1,26 @@
+// Node layouts: turn a BuildTree into the arrays traversal reads. One writer,
+// two settings: full precision (AABB and OBB nodes as the builder chose them),
+// or quantized (Section 3.3, Algorithm 2: AABB nodes whose own box is axis
+// aligned become 56-byte quantized nodes).
+#pragma once
+
+#include "core/bvh/build_tree.h"
+#include "core/bvh/bvh.h"
+
+namespace hb {
+
+struct LayoutConfig {
+  /// Store AABB nodes whose parent is an AABB node as QuantNode4 (Algorithm 2).
+  bool quantize = false;
+};
+
+/// Writes the nodes depth first from the root, children in order, so the
+/// arrays depend only on the tree. Takes ownership of nothing: curves are shared.
+Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
+                const LayoutConfig& layout);
+
+/// The affine map of an OBB onto the unit box, as OBBNode4 stores it, with
+/// zero extents widened so the map stays invertible.
+void obb_to_unit_box(const OrientedBox& obb, float m[3][4]);
+
+}  // namespace hb

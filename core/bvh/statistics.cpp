@@ -1,0 +1,79 @@
+#include "core/bvh/statistics.h"
+
+#include <cmath>
+
+namespace hb {
+
+namespace {
+
+/// Half area of the box that OBB child i's unit-box map describes: each row of
+/// the map is an axis divided by that axis's extent.
+float obb_half_area(const OBBNode4& n, int i) {
+  float e[3];
+  for (int r = 0; r < 3; ++r) {
+    float len = std::sqrt(n.m[r][0][i] * n.m[r][0][i] + n.m[r][1][i] * n.m[r][1][i] + n.m[r][2][i] * n.m[r][2][i]);
+    e[r] = len > 0.0f ? 1.0f / len : 0.0f;
+  }
+  return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+}
+
+struct Walker {
+  const Bvh& bvh;
+  const SahCosts& costs;
+  BvhStatistics s;
+
+  unsigned walk(NodeRef ref, const Box3f& box, double area) {
+    switch (ref.type()) {
+      case NodeType::leaf:
+        ++s.leaves;
+        s.primitives += ref.leaf_count();
+        s.sah_cost += costs.prim * ref.leaf_count() * area;
+        return 1;
+      case NodeType::empty:
+        return 0;
+      case NodeType::aabb: {
+        ++s.aabb_nodes;
+        s.sah_cost += costs.aabb_node * area;
+        const AABBNode4& n = bvh.aabb_nodes[ref.index()];
+        unsigned d = 0;
+        for (int i = 0; i < 4; ++i)
+          if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], n.box(i), n.box(i).half_area()));
+        return d + 1;
+      }
+      case NodeType::quant: {
+        ++s.quant_nodes;
+        s.sah_cost += costs.aabb_node * area;
+        const QuantNode4& n = bvh.quant_nodes[ref.index()];
+        unsigned d = 0;
+        for (int i = 0; i < 4; ++i) {
+          if (n.child[i].is_empty()) continue;
+          Box3f b = decode_child_box(n, i, box);
+          d = std::max(d, walk(n.child[i], b, b.half_area()));
+        }
+        return d + 1;
+      }
+      case NodeType::obb: {
+        ++s.obb_nodes;
+        s.sah_cost += costs.obb_node * area;
+        const OBBNode4& n = bvh.obb_nodes[ref.index()];
+        unsigned d = 0;
+        for (int i = 0; i < 4; ++i)
+          if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], Box3f{}, obb_half_area(n, i)));
+        return d + 1;
+      }
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+BvhStatistics compute_statistics(const Bvh& bvh, const SahCosts& costs) {
+  Walker w{bvh, costs, {}};
+  double root_area = bvh.root_box.half_area();
+  w.s.depth = w.walk(bvh.root, bvh.root_box, root_area);
+  if (root_area > 0) w.s.sah_cost /= root_area;
+  return w.s;
+}
+
+}  // namespace hb

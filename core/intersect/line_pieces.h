@@ -1,0 +1,88 @@
+// The reference ray–curve test the paper uses (Nakamaru & Ohno 2002, as
+// vectorised by Woop et al. 2014): a curve, or a segment of it, is cut into
+// line pieces whose end points are the curve evaluated at exact parameters
+// k / 2^L from the original control points; each piece is a thick line of
+// linearly interpolated radius, tested in ray space.
+//
+// Because every end point is computed from the same control points, the same
+// weights and the same ray-space transform, a segment of level s tests exactly
+// the pieces [δ·2^(L−s), (δ+1)·2^(L−s)) of the whole curve, bit for bit. That
+// is what makes B and B_θ variants return identical hits.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "core/curve/bezier.h"
+#include "core/curve/segment.h"
+#include "core/ray/ray.h"
+
+namespace hb {
+
+/// The largest L supported by the weight tables (2^L pieces per curve).
+inline constexpr unsigned kMaxPieceLevel = 5;
+
+/// Bernstein weights at u = k / 2^L for every L ≤ kMaxPieceLevel, k ≤ 2^L.
+struct PieceWeights {
+  std::array<std::array<BezierWeights, (1u << kMaxPieceLevel) + 1>, kMaxPieceLevel + 1> w{};
+  constexpr PieceWeights() {
+    for (unsigned L = 0; L <= kMaxPieceLevel; ++L)
+      for (unsigned k = 0; k <= (1u << L); ++k) w[L][k] = bezier_weights(float(k) / float(1u << L));
+  }
+};
+inline constexpr PieceWeights kPieceWeights{};
+
+/// A point of the curve in ray space: x, y across the ray, z the depth along
+/// it (in units of |dir|·t), w the radius.
+inline Vec4f to_ray_space(const RayPrecomp& r, Vec4f p) {
+  Vec3f q = r.space.to_local(p.xyz() - r.ray.org);
+  return {q, p.w};
+}
+
+/// One thick line piece from a to b (ray space). On a hit closer than `hit`
+/// (see `closer`), within [tnear, hit.t], writes t, curve and u = u0 + v·du.
+/// Returns whether it hit.
+inline bool intersect_piece(const RayPrecomp& r, Vec4f a, Vec4f b, uint32_t curve, float u0, float du,
+                            Hit& hit) {
+  // Closest approach of the piece's 2D projection to the ray (the origin).
+  float ex = b.x - a.x, ey = b.y - a.y;
+  float len2 = ex * ex + ey * ey;
+  float v = len2 > 0.0f ? -(a.x * ex + a.y * ey) / len2 : 0.0f;
+  v = std::clamp(v, 0.0f, 1.0f);
+  // Point on the piece's centre line and its interpolated radius.
+  float px = a.x + v * ex, py = a.y + v * ey, pz = a.z + v * (b.z - a.z);
+  float radius = a.w + v * (b.w - a.w);
+  if (px * px + py * py > radius * radius) return false;
+  float t = pz * r.inv_dir_len;
+  if (!(t >= r.ray.tnear && t <= r.ray.tfar) || !closer(t, curve, hit)) return false;
+  hit.t = t;
+  hit.curve = curve;
+  hit.u = u0 + v * du;
+  return true;
+}
+
+/// Tests the pieces of segment `seg` of `c`: 2^(L − s) pieces for a segment
+/// of level s. Returns the number of pieces tested (for the counters).
+inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L,
+                                  Hit& hit) {
+  const unsigned s = seg.level();
+  const unsigned count = 1u << (L - s);
+  const unsigned first = seg.offset() << (L - s);
+  const auto& w = kPieceWeights.w[L];
+  const float du = 1.0f / float(1u << L);
+  const uint32_t curve = uint32_t(seg.curve());
+  Vec4f a = to_ray_space(r, eval(c, w[first]));
+  for (unsigned k = 0; k < count; ++k) {
+    Vec4f b = to_ray_space(r, eval(c, w[first + k + 1]));
+    intersect_piece(r, a, b, curve, float(first + k) * du, du, hit);
+    a = b;
+  }
+  return count;
+}
+
+/// All 2^L pieces of a whole curve (the B primitive; the brute-force tracer).
+inline unsigned intersect_curve(const RayPrecomp& r, const Curve& c, uint32_t curve, unsigned L, Hit& hit) {
+  return intersect_segment(r, c, SegmentRef::make(curve, 0, 0), L, hit);
+}
+
+}  // namespace hb

@@ -1,0 +1,45 @@
+#include "harness/cli.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <fstream>
+#include <iostream>
+
+#include "core/error.h"
+#include "core/hair/load.h"
+
+namespace hb::cli {
+
+void ModelArgs::add_to(CLI::App& app) {
+  app.add_option("MODEL", path, "hair model: .hair (Cem Yuksel) or .tfx (AMD TressFX 4)")->required();
+  app.add_option("--radius", radius, "strand radius in model units (required for .tfx; overrides .hair thickness)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--densify", densify, "add K follower strands around every strand (0 = none)");
+  app.add_option("--model-seed", seed, "seed of --densify")->capture_default_str();
+}
+
+HairModel ModelArgs::load() const { return load_model(path, LoadOptions{radius, densify, seed}); }
+
+void add_threads(CLI::App& app, unsigned& threads) {
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
+}
+
+void with_threads(unsigned threads, const std::function<void()>& f) {
+  unsigned n = threads ? threads : unsigned(tbb::info::default_concurrency());
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, n);
+  f();
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  if (path == "-") {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << j.dump(2) << "\n";
+  if (!out) throw Error(path + ": write error");
+}
+
+}  // namespace hb::cli

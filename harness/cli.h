@@ -1,0 +1,46 @@
+// Pieces every subcommand shares: the model options (MODEL with --radius and
+// --densify), the thread count, and JSON output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/curve/bezier.h"
+#include "core/hair/hair_model.h"
+
+namespace hb::cli {
+
+struct ModelArgs {
+  std::string path;
+  float radius = 0;
+  unsigned densify = 0;
+  uint64_t seed = 1;
+
+  void add_to(CLI::App& app);
+  HairModel load() const;
+};
+
+/// Adds --threads (0 = all cores) and returns the variable it fills.
+void add_threads(CLI::App& app, unsigned& threads);
+
+/// Runs f with at most `threads` TBB workers (0 = all).
+void with_threads(unsigned threads, const std::function<void()>& f);
+
+/// Writes JSON to path ("-" = stdout), pretty-printed.
+void write_json(const std::string& path, const nlohmann::json& j);
+
+/// Subcommands, each in harness/commands/<name>.cpp.
+void add_generate(CLI::App& app);
+void add_info(CLI::App& app);
+void add_export_curves(CLI::App& app);
+void add_rays(CLI::App& app);
+void add_trace(CLI::App& app);
+void add_variants(CLI::App& app);
+void add_demo(CLI::App& app);
+
+}  // namespace hb::cli

@@ -1,0 +1,75 @@
+// hairbench trace: build one variant, trace a ray file, write hits and stats.
+#include <cmath>
+#include <iostream>
+
+#include "core/error.h"
+
+#include "harness/cli.h"
+#include "core/ray/ray_set.h"
+#include "harness/trace_run.h"
+
+namespace hb::cli {
+
+void add_trace(CLI::App& app) {
+  struct Args {
+    ModelArgs model;
+    std::string variant, rays, out, stats;
+    VariantParams params;
+    float theta = 0;
+    unsigned threads = 0, warmup = 0, repetitions = 1;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("trace", "build a variant over the model, trace a ray file, write the hits");
+  args->model.add_to(*sub);
+  sub->add_option("--variant", args->variant, "brute-force, or a name from `hairbench variants`")->required();
+  sub->add_option("--theta", args->theta, "θ of Algorithm 1 for Bθ variants, model units (required for them)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--leaf-size", args->params.leaf_size, "most primitives per leaf (1-16)")->capture_default_str();
+  sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
+  sub->add_option("--seed", args->params.seed, "seed of the build's random choices")->capture_default_str();
+  sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
+  sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
+  sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
+  sub->add_option("--warmup", args->warmup, "untimed passes before timing")->capture_default_str();
+  sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
+  add_threads(*sub, args->threads);
+  sub->callback([args] {
+    std::vector<Ray> rays = read_rays(args->rays);
+    auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
+    TraceResult result;
+    std::unique_ptr<Variant> v;
+    VariantParams& p = args->params;
+    with_threads(args->threads, [&] {
+      if (args->variant == kBruteForce) {
+        result = trace_brute_force(*curves, rays, p.levels);
+        return;
+      }
+      const VariantInfo& info = find_variant(args->variant);
+      if (info.uses_theta) {
+        if (!(args->theta > 0)) throw Error("variant " + info.name + " is built over Bθ: give --theta");
+        p.theta = args->theta;
+      }
+      v = info.make();
+      v->build(curves, p);
+      result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
+    });
+    write_hits(args->out, result.hits);
+    nlohmann::json j = stats_json(args->variant, p, v ? &v->report() : nullptr, result, rays.size());
+    if (!args->stats.empty()) write_json(args->stats, j);
+    std::cerr << args->variant << ": " << rays.size() << " rays, " << result.hit_count() << " hits, "
+              << result.mrps() << " MRPS\n";
+  });
+}
+
+void add_variants(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("variants", "list the BVH variants");
+  sub->callback([] {
+    for (const VariantInfo& v : variant_registry())
+      std::cout << v.name << std::string(v.name.size() < 18 ? 18 - v.name.size() : 1, ' ') << v.paper_name
+                << ": " << v.description << (v.uses_theta ? " [per θ]" : "") << "\n";
+    std::cout << kBruteForce << std::string(18 - std::string(kBruteForce).size(), ' ')
+              << "every curve for every ray: the ground truth (trace only)\n";
+  });
+}
+
+}  // namespace hb::cli

@@ -1,0 +1,36 @@
+// hairbench: the command line. Each subcommand lives in harness/commands/.
+#include <exception>
+#include <iostream>
+
+#include "core/error.h"
+#include "harness/cli.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hairbench: ray tracing cubic Bézier hair with the BVH variants of Martinek et al. 2018\n"
+      "(AABB, Woop, Quant over curves B and curvature-adaptive segments Bθ) and Intel Embree.\n"
+      "Run `hairbench SUBCOMMAND --help` for each subcommand's options."};
+  app.require_subcommand(1);
+  hb::cli::add_generate(app);
+  hb::cli::add_info(app);
+  hb::cli::add_export_curves(app);
+  hb::cli::add_rays(app);
+  hb::cli::add_trace(app);
+  hb::cli::add_variants(app);
+  hb::cli::add_demo(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hb::Error& e) {
+    std::cerr << "hairbench: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hairbench: error: out of memory\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "hairbench: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

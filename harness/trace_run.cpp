@@ -1,0 +1,101 @@
+#include "harness/trace_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "core/intersect/brute_force.h"
+
+namespace hb {
+
+namespace {
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+std::string hash_hex(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+double TraceResult::mrps() const {
+  double s = median(seconds);
+  return s > 0 ? double(hits.size()) / s * 1e-6 : 0.0;
+}
+
+uint64_t TraceResult::hit_count() const {
+  return uint64_t(std::count_if(hits.begin(), hits.end(), [](const Hit& h) { return h.valid(); }));
+}
+
+TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions) {
+  TraceResult r;
+  r.hits.resize(rays.size());
+  for (unsigned i = 0; i < warmup; ++i) v.trace(rays, r.hits);
+  for (unsigned i = 0; i < repetitions; ++i) {
+    double t0 = now_seconds();
+    v.trace(rays, r.hits);
+    r.seconds.push_back(now_seconds() - t0);
+  }
+  r.counters = v.trace_counted(rays, r.hits);
+  return r;
+}
+
+TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels) {
+  TraceResult r;
+  r.hits.resize(rays.size());
+  double t0 = now_seconds();
+  brute_force_trace(curves, rays, r.hits, levels);
+  r.seconds.push_back(now_seconds() - t0);
+  return r;
+}
+
+nlohmann::json stats_json(const std::string& variant, const VariantParams& p, const BuildReport* b,
+                          const TraceResult& r, size_t rays) {
+  using nlohmann::json;
+  auto opt = [](const auto& o) -> json { return o ? json(*o) : json(nullptr); };
+  json j;
+  j["variant"] = variant;
+  j["theta"] = std::isfinite(p.theta) ? json(p.theta) : json(nullptr);
+  j["levels"] = p.levels;
+  j["leaf_size"] = p.leaf_size;
+  j["seed"] = p.seed;
+  if (b) {
+    j["primitives"] = b->primitives;
+    j["prim_gen_seconds"] = b->prim_gen_seconds;
+    j["build_seconds"] = b->build_seconds;
+    j["compress_seconds"] = b->compress_seconds;
+    const MemoryBytes& m = b->memory;
+    j["memory_bytes"] = {{"aabb", m.aabb}, {"quant", m.quant}, {"obb", m.obb},
+                         {"leaf", m.leaf}, {"curves", m.curves}, {"total", m.total()}};
+    j["nodes"] = {{"aabb", opt(b->aabb_nodes)}, {"quant", opt(b->quant_nodes)}, {"obb", opt(b->obb_nodes)},
+                  {"leaves", opt(b->leaves)}};
+    j["depth"] = opt(b->depth);
+    j["sah_cost"] = opt(b->sah_cost);
+    j["bvh_hash"] = b->bvh_hash ? json(hash_hex(*b->bvh_hash)) : json(nullptr);
+    j["extra"] = b->extra;
+  }
+  if (r.counters) {
+    const TraversalCounters& c = *r.counters;
+    j["counters"] = {{"visits_aabb", c.visits_aabb}, {"visits_quant", c.visits_quant},
+                     {"visits_obb", c.visits_obb},   {"visits_leaf", c.visits_leaf},
+                     {"segment_tests", c.segment_tests}, {"piece_tests", c.piece_tests}};
+  } else {
+    j["counters"] = nullptr;
+  }
+  j["rays"] = rays;
+  j["hits"] = r.hit_count();
+  j["seconds"] = r.seconds;
+  j["mrps"] = r.mrps();
+  return j;
+}
+
+}  // namespace hb

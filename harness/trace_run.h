@@ -1,0 +1,42 @@
+// Build one variant and trace one ray set: the step the trace command, the
+// demo and (later) the sweep loop share.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "variants/registry.h"
+
+namespace hb {
+
+/// Name of the pseudo-variant that traces every curve for every ray.
+inline constexpr const char* kBruteForce = "brute-force";
+
+struct TraceResult {
+  std::vector<Hit> hits;
+  std::vector<double> seconds;                 ///< per timed repetition
+  std::optional<TraversalCounters> counters;   ///< from one counting pass
+  double mrps() const;                         ///< median over repetitions
+  uint64_t hit_count() const;
+};
+
+/// Times `repetitions` passes of the uncounted kernel (after `warmup` untimed
+/// ones) and runs one counting pass, whose hits are returned.
+TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions);
+
+/// Brute force over all curves (timed once).
+TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels);
+
+/// 16 hex digits: how a bvh_hash is printed.
+std::string hash_hex(uint64_t h);
+
+/// The stats JSON of the trace command (see README).
+nlohmann::json stats_json(const std::string& variant, const VariantParams& p, const BuildReport* report,
+                          const TraceResult& r, size_t rays);
+
+}  // namespace hb

@@ -1,0 +1,158 @@
+// Checks every invariant a built hierarchy must hold, walking the arrays
+// exactly as traversal reads them. Used by the variant tests for every variant.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "core/bvh/bvh.h"
+#include "core/bvh/node_writer.h"
+#include "core/bvh/split_policy.h"
+
+namespace hb::test {
+
+struct InvariantReport {
+  std::vector<uint64_t> leaf_prims;  ///< every SegmentRef.bits found in leaves
+  std::vector<std::string> errors;
+};
+
+class BvhChecker {
+ public:
+  BvhChecker(const Bvh& bvh, ObbPlacement obb, bool quantized, unsigned leaf_size)
+      : bvh_(bvh), obb_(obb), quantized_(quantized), leaf_size_(leaf_size) {}
+
+  InvariantReport run() {
+    walk(bvh_.root, /*parent_obb=*/true, bvh_.root_box, nullptr, -1, 0);
+    return std::move(rep_);
+  }
+
+ private:
+  const Bvh& bvh_;
+  ObbPlacement obb_;
+  bool quantized_;
+  unsigned leaf_size_;
+  InvariantReport rep_;
+
+  void fail(const std::string& e) {
+    if (rep_.errors.size() < 20) rep_.errors.push_back(e);
+  }
+  Curve prim_curve(SegmentRef r) const { return segment_curve((*bvh_.curves)[r.curve()], r); }
+
+  /// All primitives below ref.
+  void collect(NodeRef ref, std::vector<SegmentRef>& out) const {
+    switch (ref.type()) {
+      case NodeType::leaf:
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) out.push_back(bvh_.leaf_refs[ref.leaf_first() + k]);
+        return;
+      case NodeType::aabb:
+        for (NodeRef c : bvh_.aabb_nodes[ref.index()].child) collect(c, out);
+        return;
+      case NodeType::quant:
+        for (NodeRef c : bvh_.quant_nodes[ref.index()].child) collect(c, out);
+        return;
+      case NodeType::obb:
+        for (NodeRef c : bvh_.obb_nodes[ref.index()].child) collect(c, out);
+        return;
+      case NodeType::empty:
+        return;
+    }
+  }
+
+  Box3f true_box(NodeRef ref) const {
+    std::vector<SegmentRef> prims;
+    collect(ref, prims);
+    Box3f b;
+    for (SegmentRef r : prims) b.extend(bounds(prim_curve(r)));
+    return b;
+  }
+
+  void check_in_obb(NodeRef child, const OBBNode4& n, int i) {
+    std::vector<SegmentRef> prims;
+    collect(child, prims);
+    for (SegmentRef r : prims) {
+      Curve c = prim_curve(r);
+      for (const Vec4f& p : c.cp) {
+        for (int k = 0; k < 3; ++k) {
+          float row_len = std::sqrt(n.m[k][0][i] * n.m[k][0][i] + n.m[k][1][i] * n.m[k][1][i] + n.m[k][2][i] * n.m[k][2][i]);
+          float q = n.m[k][0][i] * p.x + n.m[k][1][i] * p.y + n.m[k][2][i] * p.z + n.m[k][3][i];
+          float rr = p.w * row_len;
+          if (q - rr < -1e-4f || q + rr > 1.0f + 1e-4f)
+            fail("OBB child does not hold curve " + std::to_string(r.curve()) + " (axis " + std::to_string(k) +
+                 ": " + std::to_string(q - rr) + " .. " + std::to_string(q + rr) + ")");
+        }
+      }
+    }
+  }
+
+  bool is_inner(NodeRef r) const {
+    return r.type() == NodeType::aabb || r.type() == NodeType::obb || r.type() == NodeType::quant;
+  }
+
+  void walk(NodeRef ref, bool parent_obb, const Box3f& own_box, const void*, int, int depth) {
+    if (depth > 200) return fail("depth beyond 200");
+    switch (ref.type()) {
+      case NodeType::empty:
+        return;
+      case NodeType::leaf:
+        if (ref.leaf_count() > leaf_size_) fail("leaf of " + std::to_string(ref.leaf_count()) + " primitives");
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) rep_.leaf_prims.push_back(bvh_.leaf_refs[ref.leaf_first() + k].bits);
+        return;
+      case NodeType::aabb: {
+        if (quantized_ && !parent_obb) fail("full-precision AABB node under an AABB parent in a quantized layout");
+        const AABBNode4& n = bvh_.aabb_nodes[ref.index()];
+        for (int i = 0; i < 4; ++i) {
+          if (n.child[i].is_empty()) continue;
+          if (!n.box(i).contains(true_box(n.child[i]))) fail("AABB child box does not hold its primitives");
+          walk(n.child[i], false, n.box(i), nullptr, i, depth + 1);
+        }
+        return;
+      }
+      case NodeType::quant: {
+        if (!quantized_) fail("quantized node in a full-precision layout");
+        if (parent_obb) fail("quantized node under an OBB node or at the root");
+        const QuantNode4& n = bvh_.quant_nodes[ref.index()];
+        for (int i = 0; i < 4; ++i) {
+          if (n.child[i].is_empty()) continue;
+          Box3f b = decode_child_box(n, i, own_box);
+          if (!b.contains(true_box(n.child[i]))) fail("decoded quantized box does not hold its child");
+          if (!own_box.contains(b)) fail("decoded quantized box leaves its node's frame");
+          walk(n.child[i], false, b, nullptr, i, depth + 1);
+        }
+        return;
+      }
+      case NodeType::obb: {
+        const OBBNode4& n = bvh_.obb_nodes[ref.index()];
+        if (obb_ == ObbPlacement::never) fail("OBB node where the policy allows none");
+        for (int i = 0; i < 4; ++i) {
+          if (obb_ == ObbPlacement::inner_only && !is_inner(n.child[i]))
+            fail("OBB node with a leaf or empty child under the inner-only policy");
+          if (n.child[i].is_empty()) continue;
+          check_in_obb(n.child[i], n, i);
+          walk(n.child[i], true, Box3f{}, nullptr, i, depth + 1);
+        }
+        return;
+      }
+    }
+  }
+};
+
+/// Every check, with every primitive of `expected` in exactly one leaf.
+inline ::testing::AssertionResult holds_invariants(const Bvh& bvh, const std::vector<SegmentRef>& expected,
+                                                   ObbPlacement obb, bool quantized, unsigned leaf_size) {
+  InvariantReport rep = BvhChecker(bvh, obb, quantized, leaf_size).run();
+  std::vector<uint64_t> want;
+  for (SegmentRef r : expected) want.push_back(r.bits);
+  std::sort(want.begin(), want.end());
+  std::sort(rep.leaf_prims.begin(), rep.leaf_prims.end());
+  if (want != rep.leaf_prims)
+    rep.errors.push_back("leaves hold " + std::to_string(rep.leaf_prims.size()) + " references, expected each of " +
+                         std::to_string(want.size()) + " exactly once");
+  if (rep.errors.empty()) return ::testing::AssertionSuccess();
+  auto f = ::testing::AssertionFailure();
+  for (const std::string& e : rep.errors) f << e << "\n";
+  return f;
+}
+
+}  // namespace hb::test

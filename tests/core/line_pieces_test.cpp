@@ -1,0 +1,106 @@
+// The reference ray–curve test: analytic cases, and the property that makes
+// B and Bθ variants agree: segments test exactly the pieces of their curve.
+#include <gtest/gtest.h>
+
+#include <bit>
+
+#include "core/intersect/brute_force.h"
+#include "core/intersect/line_pieces.h"
+#include "tests/test_util.h"
+
+namespace hb {
+namespace {
+
+Curve straight_x(float r) {
+  return Curve{{Vec4f(-1, 0, 0, r), Vec4f(-1.0f / 3, 0, 0, r), Vec4f(1.0f / 3, 0, 0, r), Vec4f(1, 0, 0, r)}};
+}
+
+Hit shoot(const Curve& c, Vec3f org, Vec3f dir, float tnear = 0.0f) {
+  Ray ray{org, dir, tnear};
+  Hit h;
+  intersect_curve(RayPrecomp(ray), c, 0, 3, h);
+  return h;
+}
+
+TEST(LinePieces, HitsAStraightCurveAtTheAnalyticDistance) {
+  const float r = 0.1f;
+  Curve c = straight_x(r);
+  for (float x : {-0.9f, -0.3f, 0.0f, 0.4f, 0.99f}) {
+    for (float y : {0.0f, 0.05f, -0.099f}) {
+      Hit h = shoot(c, {x, y, 5}, {0, 0, -1});
+      ASSERT_TRUE(h.valid()) << "x " << x << " y " << y;
+      EXPECT_FLOAT_EQ(h.t, 5.0f) << "t is the depth of the centre line";
+      EXPECT_NEAR(h.u, (x + 1) / 2, 1e-5f);
+    }
+  }
+  // Direction not normalised: t scales inversely.
+  Hit h = shoot(c, {0, 0, 5}, {0, 0, -2});
+  ASSERT_TRUE(h.valid());
+  EXPECT_FLOAT_EQ(h.t, 2.5f);
+  // Oblique ray through the centre line at (0.5, 0, 0).
+  Vec3f org{0.5f - 3, 0, 4};
+  h = shoot(c, org, normalize(Vec3f{0.5f, 0, 0} - org));
+  ASSERT_TRUE(h.valid());
+  EXPECT_NEAR(h.t, 5.0f, 1e-5f);
+}
+
+TEST(LinePieces, MissesJustBeyondTheRadiusAndOutsideTheRayInterval) {
+  const float r = 0.1f;
+  Curve c = straight_x(r);
+  EXPECT_TRUE(shoot(c, {0.2f, r * 0.999f, 5}, {0, 0, -1}).valid());
+  EXPECT_FALSE(shoot(c, {0.2f, r * 1.001f, 5}, {0, 0, -1}).valid());
+  EXPECT_FALSE(shoot(c, {0.2f, -r * 1.001f, 5}, {0, 0, -1}).valid());
+  EXPECT_FALSE(shoot(c, {1.0f + r * 1.01f, 0, 5}, {0, 0, -1}).valid()) << "beyond the end point";
+  EXPECT_FALSE(shoot(c, {0.2f, 0, 5}, {0, 0, 1}).valid()) << "behind the origin";
+  EXPECT_FALSE(shoot(c, {0.2f, 0, 5}, {0, 0, -1}, 5.5f).valid()) << "before tnear";
+}
+
+TEST(LinePieces, InterpolatesTheRadiusAlongAPiece) {
+  // Radius 0 at x = -1 growing to 0.2 at x = 1: 0.1 at the middle.
+  Curve c = straight_x(0);
+  for (int k = 0; k < 4; ++k) c.cp[k].w = 0.2f * float(k) / 3.0f;
+  EXPECT_TRUE(shoot(c, {0, 0.099f, 5}, {0, 0, -1}).valid());
+  EXPECT_FALSE(shoot(c, {0, 0.101f, 5}, {0, 0, -1}).valid());
+}
+
+TEST(LinePieces, SegmentsTestExactlyThePiecesOfTheWholeCurve) {
+  Rng rng(23);
+  std::vector<Ray> rays = test::random_rays(400, 29, 2.0f);
+  for (int i = 0; i < 100; ++i) {
+    Curve c = test::random_curve(rng);
+    for (unsigned L : {3u, 4u}) {
+      for (const Ray& ray : rays) {
+        RayPrecomp r(ray);
+        Hit whole;
+        unsigned pieces = intersect_curve(r, c, 7, L, whole);
+        EXPECT_EQ(pieces, 1u << L);
+        for (unsigned s = 1; s <= 3; ++s) {
+          Hit parts;
+          unsigned total = 0;
+          for (unsigned d = 0; d < (1u << s); ++d) total += intersect_segment(r, c, SegmentRef::make(7, s, d), L, parts);
+          EXPECT_EQ(total, 1u << L);
+          // Bit for bit: same t, same u, same curve.
+          EXPECT_EQ(whole.curve, parts.curve);
+          EXPECT_EQ(std::bit_cast<uint32_t>(whole.t), std::bit_cast<uint32_t>(parts.t)) << "curve " << i << " s " << s;
+          EXPECT_EQ(std::bit_cast<uint32_t>(whole.u), std::bit_cast<uint32_t>(parts.u));
+        }
+      }
+    }
+  }
+}
+
+TEST(BruteForce, ClosestHitWinsAndTiesGoToTheLowerIndex) {
+  // Two parallel curves at depth 0 and 1, and a copy of the nearer one.
+  Curve near = straight_x(0.1f), far = straight_x(0.1f);
+  for (Vec4f& p : far.cp) p.z = -1;
+  std::vector<Curve> curves{far, near, near};
+  Hit h = brute_force_hit(curves, Ray{{0, 0, 5}, {0, 0, -1}}, 3);
+  EXPECT_EQ(h.curve, 1u);
+  EXPECT_FLOAT_EQ(h.t, 5.0f);
+  h = brute_force_hit(curves, Ray{{0, 0, -5}, {0, 0, 1}}, 3);
+  EXPECT_EQ(h.curve, 0u);
+  EXPECT_FLOAT_EQ(h.t, 4.0f);
+}
+
+}  // namespace
+}  // namespace hb

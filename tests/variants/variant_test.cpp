@@ -1,0 +1,181 @@
+// Every variant against brute force, and the build invariants of each, on
+// random hair and on small generated models, coherent and incoherent rays.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "core/error.h"
+#include "core/hair/generate.h"
+#include "core/intersect/brute_force.h"
+#include "harness/ray_sets.h"
+#include "tests/core/bvh_invariants.h"
+#include "tests/test_util.h"
+#include "variants/bvh_variant.h"
+#include "variants/registry.h"
+
+namespace hb {
+namespace {
+
+struct Scene {
+  std::string name;
+  std::shared_ptr<const std::vector<Curve>> curves;
+  std::vector<float> thetas;
+  std::map<std::string, std::vector<Ray>> rays;
+  std::map<std::string, std::vector<Hit>> truth;
+};
+
+Scene make_scene(const std::string& name) {
+  Scene s;
+  s.name = name;
+  if (name == "random") {
+    s.curves = std::make_shared<const std::vector<Curve>>(test::random_hair(1500, 41));
+    s.thetas = {0.05f, 0.01f};
+    s.rays["mixed"] = test::random_rays(3000, 43);
+  } else {
+    HairStyle style = parse_style(name);
+    s.curves = std::make_shared<const std::vector<Curve>>(
+        catmull_rom_curves(generate_hair(style, style == HairStyle::fur ? 400 : 80, 5)));
+    s.thetas = style == HairStyle::fur ? std::vector<float>{0.15f, 0.075f} : std::vector<float>{0.05f, 0.015f};
+    RaySetConfig rc;
+    rc.width = rc.height = 48;
+    s.rays["coherent"] = make_rays(*s.curves, RayKind::coherent, rc);
+    s.rays["incoherent"] = make_rays(*s.curves, RayKind::incoherent, rc);
+  }
+  for (auto& [kind, rays] : s.rays) {
+    s.truth[kind].resize(rays.size());
+    brute_force_trace(*s.curves, rays, s.truth[kind], 3);
+  }
+  return s;
+}
+
+const Scene& scene(const std::string& name) {
+  static std::map<std::string, Scene> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, make_scene(name)).first;
+  return it->second;
+}
+
+struct Case {
+  std::string variant, scene;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.variant << " on " << c.scene; }
+};
+
+class VariantTest : public ::testing::TestWithParam<Case> {};
+
+
+TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
+  const Case& c = GetParam();
+  const Scene& s = scene(c.scene);
+  const VariantInfo& info = find_variant(c.variant);
+  std::vector<float> thetas = info.uses_theta ? s.thetas : std::vector<float>{INFINITY};
+  size_t hits = 0;
+  for (float theta : thetas) {
+    VariantParams p;
+    p.theta = theta;
+    std::unique_ptr<Variant> v = info.make();
+    v->build(s.curves, p);
+    for (const auto& [kind, rays] : s.rays) {
+      std::vector<Hit> got(rays.size()), counted(rays.size());
+      v->trace(rays, got);
+      EXPECT_TRUE(test::same_hits(rays, s.truth.at(kind), got)) << c.variant << " θ " << theta << " " << kind;
+      std::optional<TraversalCounters> counters = v->trace_counted(rays, counted);
+      ASSERT_TRUE(counters.has_value());
+      EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";
+      EXPECT_GT(counters->visits_leaf, 0u);
+      EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);
+      EXPECT_GE(counters->piece_tests, counters->segment_tests);
+      for (const Hit& h : got) hits += h.valid();
+    }
+    // Invariants, read off the arrays traversal reads.
+    const auto* bv = dynamic_cast<const BvhVariant*>(v.get());
+    ASSERT_NE(bv, nullptr);
+    const BuildReport& r = v->report();
+    std::vector<SegmentRef> expected = subdivide_curves(*s.curves, info.uses_theta ? theta : INFINITY);
+    EXPECT_EQ(r.primitives, expected.size());
+    ObbPlacement obb = ObbPlacement::never;
+    if (c.variant.find("woop") == 0 || c.variant == "quant-anyobb-bt") obb = ObbPlacement::anywhere;
+    if (c.variant == "quant-bt" || c.variant == "quant-b" || c.variant == "inner-obb-bt") obb = ObbPlacement::inner_only;
+    bool quantized = c.variant.find("quant") == 0;
+    EXPECT_TRUE(test::holds_invariants(bv->bvh(), expected, obb, quantized, p.leaf_size)) << c.variant << " θ " << theta;
+    // Memory: categories are the arrays' allocations and sum to the total.
+    const Bvh& b = bv->bvh();
+    EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * 128);
+    EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * 224);
+    EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
+    EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8);
+    EXPECT_EQ(r.memory.curves, s.curves->size() * 64);
+    EXPECT_EQ(r.memory.total(), r.memory.aabb + r.memory.obb + r.memory.quant + r.memory.leaf + r.memory.curves);
+    EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
+    EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size());
+    EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size());
+    if (obb == ObbPlacement::never) {
+      EXPECT_EQ(*r.obb_nodes, 0u);
+    }
+    if (!quantized) {
+      EXPECT_EQ(*r.quant_nodes, 0u);
+    }
+  }
+  EXPECT_GT(hits, 0u) << "the scene must be hit at all for the comparison to mean something";
+}
+
+std::vector<Case> all_cases() {
+  std::vector<Case> cases;
+  for (const char* s : {"random", "wavy", "curly", "fur"})
+    for (const VariantInfo& v : variant_registry()) cases.push_back({v.name, s});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllVariants, VariantTest, ::testing::ValuesIn(all_cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           std::string n = i.param.variant + "_" + i.param.scene;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+uint64_t hash_of(const std::string& variant, float theta, uint64_t seed = 1) {
+  VariantParams p;
+  p.theta = theta;
+  p.seed = seed;
+  std::unique_ptr<Variant> v = find_variant(variant).make();
+  v->build(scene("curly").curves, p);
+  return *v->report().bvh_hash;
+}
+
+TEST(Variants, ThetaInfinityBuildsTheTreeOfB) {
+  EXPECT_EQ(hash_of("aabb-bt", INFINITY), hash_of("aabb-b", 0.01f));
+  EXPECT_EQ(hash_of("woop-bt", INFINITY), hash_of("woop-b", 0.01f));
+  EXPECT_EQ(hash_of("quant-bt", INFINITY), hash_of("quant-b", 0.01f));
+  EXPECT_NE(hash_of("quant-bt", 0.015f), hash_of("quant-b", 0.015f)) << "θ must matter for Bθ";
+}
+
+TEST(Variants, SameSeedSameTreeOtherSeedOtherTree) {
+  for (const char* v : {"woop-bt", "quant-bt"}) {
+    EXPECT_EQ(hash_of(v, 0.025f, 3), hash_of(v, 0.025f, 3)) << v;
+    EXPECT_NE(hash_of(v, 0.025f, 3), hash_of(v, 0.025f, 4)) << v << ": the seed drives hair-space frames";
+  }
+}
+
+TEST(Variants, UnknownNameListsTheKnownOnes) {
+  try {
+    find_variant("quant-xyz");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("quant-bt"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Variants, HybridPoliciesReallyUseOrientedBoxes) {
+  VariantParams p;
+  p.theta = 0.015f;
+  for (const char* name : {"woop-b", "woop-bt", "quant-bt"}) {
+    std::unique_ptr<Variant> v = find_variant(name).make();
+    v->build(scene("fur").curves, p);
+    EXPECT_GT(*v->report().obb_nodes, 0u) << name;
+  }
+  std::unique_ptr<Variant> q = find_variant("quant-bt").make();
+  q->build(scene("curly").curves, p);
+  EXPECT_GT(*q->report().quant_nodes, 0u);
+}
+
+}  // namespace
+}  // namespace hb

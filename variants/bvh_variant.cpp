@@ -1,0 +1,94 @@
+#include "variants/bvh_variant.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "core/bvh/statistics.h"
+#include "core/curve/segment.h"
+#include "core/error.h"
+
+namespace hb {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+/// 8×8 tiles of coherent rays are 64 consecutive rays: the grain of parallel tracing.
+constexpr size_t kTileRays = 64;
+}  // namespace
+
+void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) {
+  if (params.levels > kMaxPieceLevel)
+    throw Error("--levels " + std::to_string(params.levels) + " is above the supported " +
+                std::to_string(kMaxPieceLevel));
+  if (params.leaf_size < 1 || params.leaf_size > NodeRef::kMaxLeafSize)
+    throw Error("--leaf-size " + std::to_string(params.leaf_size) + " is outside 1 … 16");
+  report_ = {};
+  auto t0 = std::chrono::steady_clock::now();
+  float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
+  // Segments finer than the pieces would have fewer than one piece: n ≤ L.
+  unsigned max_level = std::min<unsigned>(kMaxSubdivisionLevel, params.levels);
+  std::vector<SegmentRef> refs = subdivide_curves(*curves, theta, max_level);
+  std::vector<BuildPrim> prims = make_build_prims(*curves, refs);
+  report_.prim_gen_seconds = seconds_since(t0);
+
+  auto t1 = std::chrono::steady_clock::now();
+  BuilderConfig cfg;
+  cfg.leaf_size = params.leaf_size;
+  cfg.policy = comp_.policy;
+  cfg.seed = params.seed;
+  BuildTree tree = build_binned_sah(prims, cfg);
+  report_.build_seconds = seconds_since(t1);
+
+  auto t2 = std::chrono::steady_clock::now();
+  bvh_ = write_nodes(tree, curves, params.levels, comp_.layout);
+  report_.compress_seconds = seconds_since(t2);
+
+  BvhStatistics st = compute_statistics(bvh_, cfg.costs);
+  report_.primitives = refs.size();
+  report_.memory = bvh_.memory();
+  report_.aabb_nodes = st.aabb_nodes;
+  report_.quant_nodes = st.quant_nodes;
+  report_.obb_nodes = st.obb_nodes;
+  report_.leaves = st.leaves;
+  report_.depth = st.depth;
+  report_.sah_cost = st.sah_cost;
+  report_.bvh_hash = bvh_.hash();
+}
+
+void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
+    TraversalCounters unused;
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      hits[i] = Hit{};
+      traverse<false>(bvh_, RayPrecomp(rays[i]), hits[i], unused);
+    }
+  });
+}
+
+std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const {
+  tbb::combinable<TraversalCounters> per_thread;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
+    TraversalCounters& c = per_thread.local();
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      hits[i] = Hit{};
+      traverse<true>(bvh_, RayPrecomp(rays[i]), hits[i], c);
+    }
+  });
+  TraversalCounters total;
+  per_thread.combine_each([&](const TraversalCounters& c) { total += c; });
+  return total;
+}
+
+}  // namespace hb
+
+namespace hb {
+VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {
+  bool uses_theta = c.prims == PrimitiveSet::segments;
+  return {std::move(name), std::move(paper_name), std::move(description), uses_theta,
+          [c] { return std::make_unique<BvhVariant>(c); }};
+}
+}  // namespace hb

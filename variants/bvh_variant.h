@@ -1,0 +1,45 @@
+// A BVH variant of our own, as a composition of core parts: a primitive set,
+// a split policy and a node layout. "Segments at θ, Quant policy, quantized
+// layout" is Quant(Bθ).
+#pragma once
+
+#include "core/bvh/binned_sah_builder.h"
+#include "core/bvh/node_writer.h"
+#include "variants/variant.h"
+
+namespace hb {
+
+enum class PrimitiveSet {
+  curves,    ///< B: one primitive per input Bézier curve (θ is ignored)
+  segments,  ///< B_θ: Algorithm 1's segments for the run's θ
+};
+
+struct Composition {
+  PrimitiveSet prims = PrimitiveSet::curves;
+  SplitPolicy policy;
+  LayoutConfig layout;
+};
+
+class BvhVariant final : public Variant {
+ public:
+  explicit BvhVariant(Composition c) : comp_(c) {}
+  void build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) override;
+  void trace(std::span<const Ray> rays, std::span<Hit> hits) const override;
+  std::optional<TraversalCounters> trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const override;
+  const BuildReport& report() const override { return report_; }
+  const Bvh& bvh() const { return bvh_; }
+
+ private:
+  Composition comp_;
+  Bvh bvh_;
+  BuildReport report_;
+};
+
+}  // namespace hb
+
+#include "variants/registry.h"
+
+namespace hb {
+/// The registry entry of a composition; it uses θ exactly when it is over segments.
+VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c);
+}  // namespace hb
