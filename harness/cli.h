@@ -42,5 +42,6 @@ void add_rays(CLI::App& app);
 void add_trace(CLI::App& app);
 void add_variants(CLI::App& app);
 void add_demo(CLI::App& app);
+void add_validate(CLI::App& app);
 
 }  // namespace hb::cli

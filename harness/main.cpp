@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   hb::cli::add_rays(app);
   hb::cli::add_trace(app);
   hb::cli::add_variants(app);
+  hb::cli::add_validate(app);
   hb::cli::add_demo(app);
   try {
     app.parse(argc, argv);

@@ -75,7 +75,7 @@ nlohmann::json stats_json(const std::string& variant, const VariantParams& p, co
     j["compress_seconds"] = b->compress_seconds;
     const MemoryBytes& m = b->memory;
     j["memory_bytes"] = {{"aabb", m.aabb}, {"quant", m.quant}, {"obb", m.obb},
-                         {"leaf", m.leaf}, {"curves", m.curves}, {"total", m.total()}};
+                         {"leaf", m.leaf}, {"curves", m.curves}, {"bvh_unsplit", m.bvh_unsplit}, {"total", m.total()}};
     j["nodes"] = {{"aabb", opt(b->aabb_nodes)}, {"quant", opt(b->quant_nodes)}, {"obb", opt(b->obb_nodes)},
                   {"leaves", opt(b->leaves)}};
     j["depth"] = opt(b->depth);

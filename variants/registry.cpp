@@ -13,11 +13,14 @@ VariantInfo quant_bt_variant();
 VariantInfo quant_b_variant();
 VariantInfo inner_obb_bt_variant();
 VariantInfo quant_anyobb_bt_variant();
+VariantInfo embree_variant();
+VariantInfo embree_compact_variant();
 
 const std::vector<VariantInfo>& variant_registry() {
   static const std::vector<VariantInfo> all = {
       aabb_b_variant(),  woop_b_variant(),       aabb_bt_variant(),         woop_bt_variant(),
       quant_bt_variant(), quant_b_variant(),      inner_obb_bt_variant(),    quant_anyobb_bt_variant(),
+      embree_variant(),   embree_compact_variant(),
   };
   return all;
 }

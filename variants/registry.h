@@ -17,6 +17,9 @@ struct VariantInfo {
   std::string description;  ///< one line for `hairbench variants`
   bool uses_theta = false;  ///< built once per θ (else once per model)
   std::function<std::unique_ptr<Variant>()> make;
+  /// Returns brute force's hits exactly (all of ours). Embree intersects its
+  /// own ribbons: its agreement is measured, not asserted.
+  bool exact = true;
 };
 
 /// All variants, in the order `hairbench variants` lists them.

@@ -20,7 +20,10 @@ struct MemoryBytes {
   uint64_t obb = 0;     ///< OBBNode4 array
   uint64_t leaf = 0;    ///< SegmentRef array (the leaves)
   uint64_t curves = 0;  ///< original curves, 64 B each
-  uint64_t total() const { return aabb + quant + obb + leaf + curves; }
+  /// A hierarchy whose split by node type is not known (Embree's): all of it
+  /// here, the four node categories above left at 0. Ours keep this 0.
+  uint64_t bvh_unsplit = 0;
+  uint64_t total() const { return aabb + quant + obb + leaf + curves + bvh_unsplit; }
 };
 
 struct Bvh {

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/hair/generate.h"
+#include "harness/agreement.h"
 #include "harness/cli.h"
 #include "harness/ray_sets.h"
 #include "harness/trace_run.h"
@@ -14,12 +15,11 @@
 namespace hb::cli {
 
 namespace {
-/// Share of rays whose hit (curve index and t) equals the reference's.
-double agreement(const std::vector<Hit>& a, const std::vector<Hit>& b, size_t stride = 1) {
-  size_t same = 0, n = 0;
-  for (size_t i = 0; i < a.size(); i += stride, ++n)
-    same += (a[i].curve == b[i / stride].curve && (a[i].t == b[i / stride].t || !a[i].valid())) ? 1 : 0;
-  return n ? double(same) / double(n) : 1.0;
+/// Agreement of every stride-th hit with the brute-force hits of those rays.
+Agreement agreement(const std::vector<Hit>& all, const std::vector<Hit>& truth, size_t stride) {
+  std::vector<Hit> sampled;
+  for (size_t i = 0; i < all.size(); i += stride) sampled.push_back(all[i]);
+  return compare_hits(truth, sampled);
 }
 }  // namespace
 
@@ -63,6 +63,7 @@ void add_demo(CLI::App& app) {
       }
       std::printf("%-16s %7s %9s %9s %9s %9s %10s %10s\n", "variant", "theta", "prims", "MB", "build_s",
                   "coh_MRPS", "incoh_MRPS", "bf_agree");
+      // bf_agree: exact agreement for our variants, hit/miss agreement for Embree.
       bool all_agree = true;
       for (const VariantInfo& info : variant_registry()) {
         std::vector<float> thetas = info.uses_theta ? args->thetas : std::vector<float>{INFINITY};
@@ -75,9 +76,11 @@ void add_demo(CLI::App& app) {
           for (size_t k = 0; k < sets.size(); ++k) {
             TraceResult r = trace_rays(*v, sets[k].rays, 1, 3);
             mrps[k] = r.mrps();
-            agree = std::min(agree, agreement(r.hits, sets[k].truth, args->stride));
+            Agreement g = agreement(r.hits, sets[k].truth, args->stride);
+            // Ours must equal brute force exactly; Embree's ribbons only nearly (hit/miss).
+            agree = std::min(agree, info.exact ? g.exact_rate() : g.hit_miss_rate());
           }
-          all_agree = all_agree && agree == 1.0;
+          all_agree = all_agree && (agree == 1.0 || !info.exact);
           const BuildReport& b = v->report();
           std::printf("%-16s %7s %9llu %9.2f %9.3f %9.2f %10.2f %10.6f\n", info.name.c_str(),
                       std::isfinite(theta) ? std::to_string(theta).substr(0, 5).c_str() : "-",
@@ -86,7 +89,7 @@ void add_demo(CLI::App& app) {
         }
       }
       if (!all_agree) throw Error("some variant disagrees with brute force (bf_agree < 1)");
-      std::printf("all variants agree with brute force on every checked ray\n");
+      std::printf("every variant of ours equals brute force on every checked ray\n");
     });
   });
 }

@@ -6,12 +6,18 @@
 
 #include "core/error.h"
 #include "core/hair/generate.h"
+#include "core/hair/load.h"
 #include "core/intersect/brute_force.h"
+#include "harness/agreement.h"
 #include "harness/ray_sets.h"
 #include "tests/core/bvh_invariants.h"
 #include "tests/test_util.h"
 #include "variants/bvh_variant.h"
 #include "variants/registry.h"
+
+#ifndef HB_SHARED_DIR
+#define HB_SHARED_DIR "/work/shared"
+#endif
 
 namespace hb {
 namespace {
@@ -118,19 +124,74 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
   EXPECT_GT(hits, 0u) << "the scene must be hit at all for the comparison to mean something";
 }
 
-std::vector<Case> all_cases() {
-  std::vector<Case> cases;
+std::vector<Case> exact_cases() {
+  std::vector<Case> out;
   for (const char* s : {"random", "wavy", "curly", "fur"})
-    for (const VariantInfo& v : variant_registry()) cases.push_back({v.name, s});
-  return cases;
+    for (const VariantInfo& v : variant_registry())
+      if (v.exact) out.push_back({v.name, s});
+  return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllVariants, VariantTest, ::testing::ValuesIn(all_cases()),
-                         [](const ::testing::TestParamInfo<Case>& i) {
-                           std::string n = i.param.variant + "_" + i.param.scene;
-                           std::replace(n.begin(), n.end(), '-', '_');
-                           return n;
-                         });
+std::string case_name(const ::testing::TestParamInfo<Case>& i) {
+  std::string n = i.param.variant + "_" + i.param.scene;
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(OurVariants, VariantTest, ::testing::ValuesIn(exact_cases()), case_name);
+
+// Embree intersects its own ribbons, so its hits are compared by rate: on
+// coherent rays hit/miss must agree for at least 99% of rays, and common hits
+// must mostly name the same curve at nearly the same t. Incoherent rays start
+// on a fibre, where Embree's own self-hit rule differs from ours (README).
+class EmbreeTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
+  const Case& c = GetParam();
+  // Denser scenes than the exact tests use; the reference is woop-b, whose
+  // hits equal brute force's (VariantTest above).
+  std::vector<Curve> curves;
+  if (c.scene == "ratboy") {
+    curves = catmull_rom_curves(load_model(HB_SHARED_DIR "/data/tressfx-ratboy/Ratboy_mohawk.tfx", {0.05f, 0, 1}));
+  } else {
+    HairStyle style = parse_style(c.scene);
+    curves = catmull_rom_curves(generate_hair(style, style == HairStyle::fur ? 8000 : 1500, 9));
+  }
+  auto shared = std::make_shared<const std::vector<Curve>>(std::move(curves));
+  RaySetConfig rc;
+  rc.width = rc.height = 128;
+  std::vector<Ray> rays = make_rays(*shared, RayKind::coherent, rc);
+  std::vector<Hit> truth(rays.size()), hits(rays.size());
+  std::unique_ptr<Variant> ref = find_variant("woop-b").make();
+  ref->build(shared, VariantParams{});
+  ref->trace(rays, truth);
+
+  std::unique_ptr<Variant> v = find_variant(c.variant).make();
+  v->build(shared, VariantParams{});
+  const BuildReport& r = v->report();
+  EXPECT_GT(r.memory.bvh_unsplit, 0u) << "the memory monitor saw Embree's BVH";
+  EXPECT_EQ(r.memory.curves, shared->size() * 64);
+  EXPECT_FALSE(v->trace_counted(std::span<const Ray>(), std::span<Hit>()).has_value()) << "no counters: absent, not zero";
+  v->trace(rays, hits);
+  Agreement g = compare_hits(truth, hits);
+  EXPECT_GE(g.hit_miss_rate(), 0.99) << g.to_json().dump();
+  // Where strands lie closer than their width (the TressFX mohawk), a ribbon
+  // and a distance test may pick different ones of the overlapping strands:
+  // these floors catch a wrong index mapping, not those.
+  EXPECT_GE(g.curve_rate(), 0.6) << g.to_json().dump();
+  EXPECT_GE(g.t_rate(), 0.8) << g.to_json().dump();
+  EXPECT_GT(g.both_hit, 500u) << "the scene must be hit often for the rates to mean something";
+}
+
+std::vector<Case> embree_cases() {
+  std::vector<Case> out;
+  for (const char* s : {"wavy", "curly", "fur", "ratboy"})
+    for (const VariantInfo& v : variant_registry())
+      if (!v.exact) out.push_back({v.name, s});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Embree, EmbreeTest, ::testing::ValuesIn(embree_cases()), case_name);
 
 uint64_t hash_of(const std::string& variant, float theta, uint64_t seed = 1) {
   VariantParams p;

@@ -1,0 +1,180 @@
+// embree, embree-compact: Intel Embree 3's own curve BVH (the hybrid AABB/OBB
+// hierarchy of Woop et al. 2014 that Woop(B) reproduces) as the real-world
+// baseline, on the same curves, rays and threads as ours.
+//
+// The curves go in as RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE with tessellation
+// rate 2^L, the closest Embree geometry to the paper's line-piece test: a
+// ray-facing ribbon of 2^L quads per curve. Its hits are not ours bit for bit
+// (a quad versus a distance test, see README), so `hairbench validate` and the
+// tests measure the agreement instead of asserting equality.
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "variants/registry.h"
+
+namespace hb {
+
+namespace {
+
+/// The accels Embree 3.13 accepts for hair_accel (plus "default": Embree's choice for the ISA).
+const char* const kHairAccels[] = {"default", "bvh4obb.virtualcurve4v", "bvh4obb.virtualcurve4i",
+                                   "bvh4obb.virtualcurve8i", "bvh8obb.virtualcurve8v"};
+
+class EmbreeVariant final : public Variant {
+ public:
+  explicit EmbreeVariant(bool compact) : compact_(compact) {}
+  ~EmbreeVariant() override { release(); }
+
+  void build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) override {
+    release();
+    report_ = {};
+    curves_ = curves;
+    std::string accel = params.options.value("hair_accel", std::string("default"));
+    if (std::find(std::begin(kHairAccels), std::end(kHairAccels), accel) == std::end(kHairAccels)) {
+      std::string known;
+      for (const char* a : kHairAccels) known += std::string(known.empty() ? "" : ", ") + a;
+      throw Error("embree: unknown hair_accel '" + accel + "'; known: " + known);
+    }
+    std::string max_isa = params.options.value("max_isa", std::string(""));
+    std::string config = "threads=0";  // Embree's TBB build follows the caller's task arena
+    if (accel != "default") config += ",hair_accel=" + accel;
+    if (!max_isa.empty()) config += ",max_isa=" + max_isa;
+    device_ = rtcNewDevice(config.c_str());
+    if (!device_) throw Error("embree: rtcNewDevice(\"" + config + "\") failed: " + error_string());
+    rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeVariant::monitor, this);
+
+    // Shared float4 vertex buffer: our curves are 4 control points each.
+    // Embree may read 16 bytes past the last element: one spare curve.
+    auto t0 = std::chrono::steady_clock::now();
+    const size_t n = curves->size();
+    vertices_.assign(curves->begin(), curves->end());
+    vertices_.push_back(Curve{});
+    indices_.resize(n);
+    for (size_t i = 0; i < n; ++i) indices_[i] = uint32_t(4 * i);
+    report_.prim_gen_seconds = seconds_since(t0);
+
+    scene_ = rtcNewScene(device_);
+    if (compact_) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_COMPACT);
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE);
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, vertices_.data(), 0,
+                               sizeof(Vec4f), 4 * n);
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, indices_.data(), 0,
+                               sizeof(uint32_t), n);
+    rtcSetGeometryTessellationRate(geom, float(1u << params.levels));
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+
+    bytes_ = 0;
+    auto t1 = std::chrono::steady_clock::now();
+    rtcCommitScene(scene_);
+    report_.build_seconds = seconds_since(t1);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string());
+
+    report_.primitives = n;
+    report_.memory.bvh_unsplit = uint64_t(std::max<int64_t>(0, bytes_.load()));
+    report_.memory.curves = n * sizeof(Curve);
+    report_.memory.leaf = n * sizeof(uint32_t);  // the index buffer Embree's leaves read
+    report_.extra = {{"hair_accel", accel},
+                     {"compact", compact_},
+                     {"max_isa", max_isa.empty() ? "default" : max_isa},
+                     {"embree_version", RTC_VERSION_STRING},
+                     {"tessellation_rate", 1u << params.levels}};
+  }
+
+  void trace(std::span<const Ray> rays, std::span<Hit> hits) const override {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+      // Embree asks for flush-to-zero and denormals-are-zero in tracing threads.
+      _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+      _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      for (size_t i = r.begin(); i != r.end(); ++i) hits[i] = intersect(ctx, rays[i]);
+    });
+  }
+
+  /// Debian's Embree keeps no traversal counters: absent, never zero.
+  std::optional<TraversalCounters> trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const override {
+    trace(rays, hits);
+    return std::nullopt;
+  }
+
+  const BuildReport& report() const override { return report_; }
+
+ private:
+  bool compact_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::shared_ptr<const std::vector<Curve>> curves_;
+  std::vector<Curve> vertices_;
+  std::vector<uint32_t> indices_;
+  std::atomic<int64_t> bytes_{0};
+  BuildReport report_;
+
+  static bool monitor(void* self, ssize_t bytes, bool /*post*/) {
+    static_cast<EmbreeVariant*>(self)->bytes_ += bytes;
+    return true;
+  }
+  static double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::string error_string() const {
+    switch (rtcGetDeviceError(device_)) {
+      case RTC_ERROR_NONE: return "no error";
+      case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+      case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+      case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+      case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+      case RTC_ERROR_CANCELLED: return "cancelled";
+      default: return "unknown error";
+    }
+  }
+  void release() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+    scene_ = nullptr;
+    device_ = nullptr;
+  }
+
+  Hit intersect(RTCIntersectContext& ctx, const Ray& ray) const {
+    RTCRayHit rh;
+    rh.ray.org_x = ray.org.x; rh.ray.org_y = ray.org.y; rh.ray.org_z = ray.org.z;
+    rh.ray.dir_x = ray.dir.x; rh.ray.dir_y = ray.dir.y; rh.ray.dir_z = ray.dir.z;
+    rh.ray.tnear = ray.tnear;
+    rh.ray.tfar = ray.tfar;
+    rh.ray.time = 0.0f;
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &ctx, &rh);
+    Hit h;
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) h = {rh.ray.tfar, rh.hit.primID, rh.hit.u};
+    return h;
+  }
+};
+
+}  // namespace
+
+VariantInfo embree_variant() {
+  return {"embree", "Embree", "Intel Embree 3's curve BVH (flat Bézier ribbons, tessellation rate 2^L): the baseline",
+          false, [] { return std::make_unique<EmbreeVariant>(false); }, /*exact=*/false};
+}
+
+VariantInfo embree_compact_variant() {
+  return {"embree-compact", "Embree compact",
+          "Embree 3 with RTC_SCENE_FLAG_COMPACT: its memory-saving layout", false,
+          [] { return std::make_unique<EmbreeVariant>(true); }, /*exact=*/false};
+}
+
+}  // namespace hb
