@@ -44,6 +44,7 @@ class EmbreeVariant final : public Variant {
       throw Error("embree: unknown hair_accel '" + accel + "'; known: " + known);
     }
     std::string max_isa = params.options.value("max_isa", std::string(""));
+    packets_ = params.options.value("packets", false);
     std::string config = "threads=0";  // Embree's TBB build follows the caller's task arena
     if (accel != "default") config += ",hair_accel=" + accel;
     if (!max_isa.empty()) config += ",max_isa=" + max_isa;
@@ -85,6 +86,7 @@ class EmbreeVariant final : public Variant {
     report_.memory.leaf = n * sizeof(uint32_t);  // the index buffer Embree's leaves read
     report_.extra = {{"hair_accel", accel},
                      {"compact", compact_},
+                     {"packets", packets_},
                      {"max_isa", max_isa.empty() ? "default" : max_isa},
                      {"embree_version", RTC_VERSION_STRING},
                      {"tessellation_rate", 1u << params.levels}};
@@ -97,7 +99,12 @@ class EmbreeVariant final : public Variant {
       _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
-      for (size_t i = r.begin(); i != r.end(); ++i) hits[i] = intersect(ctx, rays[i]);
+      if (packets_) {
+        // Eight consecutive rays: one row of an 8×8 tile of coherent rays.
+        for (size_t i = r.begin(); i < r.end(); i += 8) intersect8(ctx, rays, hits, i, std::min<size_t>(8, r.end() - i));
+      } else {
+        for (size_t i = r.begin(); i != r.end(); ++i) hits[i] = intersect(ctx, rays[i]);
+      }
     });
   }
 
@@ -111,6 +118,7 @@ class EmbreeVariant final : public Variant {
 
  private:
   bool compact_;
+  bool packets_ = false;  ///< trace with rtcIntersect8 (option "packets")
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::shared_ptr<const std::vector<Curve>> curves_;
@@ -161,6 +169,33 @@ class EmbreeVariant final : public Variant {
     Hit h;
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) h = {rh.ray.tfar, rh.hit.primID, rh.hit.u};
     return h;
+  }
+
+  void intersect8(RTCIntersectContext& ctx, std::span<const Ray> rays, std::span<Hit> hits, size_t first,
+                  size_t n) const {
+    alignas(32) int valid[8];
+    alignas(32) RTCRayHit8 rh;
+    for (size_t k = 0; k < 8; ++k) {
+      const Ray& ray = rays[first + std::min(k, n - 1)];
+      valid[k] = k < n ? -1 : 0;
+      rh.ray.org_x[k] = ray.org.x; rh.ray.org_y[k] = ray.org.y; rh.ray.org_z[k] = ray.org.z;
+      rh.ray.dir_x[k] = ray.dir.x; rh.ray.dir_y[k] = ray.dir.y; rh.ray.dir_z[k] = ray.dir.z;
+      rh.ray.tnear[k] = ray.tnear;
+      rh.ray.tfar[k] = ray.tfar;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = ~0u;
+      rh.ray.id[k] = unsigned(k);
+      rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene_, &ctx, &rh);
+    for (size_t k = 0; k < n; ++k) {
+      Hit h;
+      if (rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) h = {rh.ray.tfar[k], rh.hit.primID[k], rh.hit.u[k]};
+      hits[first + k] = h;
+    }
   }
 };
 

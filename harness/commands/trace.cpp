@@ -2,6 +2,8 @@
 #include <cmath>
 #include <iostream>
 
+#include <tbb/info.h>
+
 #include "core/error.h"
 
 #include "harness/cli.h"
@@ -17,6 +19,8 @@ void add_trace(CLI::App& app) {
     VariantParams params;
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
+    std::string hair_accel = "default", max_isa;
+    bool packets = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("trace", "build a variant over the model, trace a ray file, write the hits");
@@ -27,6 +31,10 @@ void add_trace(CLI::App& app) {
   sub->add_option("--leaf-size", args->params.leaf_size, "most primitives per leaf (1-16)")->capture_default_str();
   sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_option("--seed", args->params.seed, "seed of the build's random choices")->capture_default_str();
+  sub->add_option("--hair-accel", args->hair_accel, "embree only: default, bvh4obb.virtualcurve4v, bvh4obb.virtualcurve4i, "
+                                                    "bvh4obb.virtualcurve8i or bvh8obb.virtualcurve8v")->capture_default_str();
+  sub->add_option("--max-isa", args->max_isa, "embree only: cap Embree's ISA (sse2, sse4.2, avx, avx2, ...)");
+  sub->add_flag("--packets", args->packets, "embree only: trace 8-ray packets (rtcIntersect8)");
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
@@ -49,12 +57,16 @@ void add_trace(CLI::App& app) {
         if (!(args->theta > 0)) throw Error("variant " + info.name + " is built over Bθ: give --theta");
         p.theta = args->theta;
       }
+      p.options["hair_accel"] = args->hair_accel;
+      if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
+      p.options["packets"] = args->packets;
       v = info.make();
       v->build(curves, p);
       result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
     });
     write_hits(args->out, result.hits);
     nlohmann::json j = stats_json(args->variant, p, v ? &v->report() : nullptr, result, rays.size());
+    j["threads"] = args->threads ? args->threads : unsigned(tbb::info::default_concurrency());
     if (!args->stats.empty()) write_json(args->stats, j);
     std::cerr << args->variant << ": " << rays.size() << " rays, " << result.hit_count() << " hits, "
               << result.mrps() << " MRPS\n";

@@ -63,9 +63,13 @@ void add_validate(CLI::App& app) {
         e["a"] = args->variants[i];
         e["b"] = args->variants[j];
         out.push_back(e);
-        if (!args->json)
-          std::printf("%-16s %-16s %10.6f %10.6f %10.6f %10.6f\n", args->variants[i].c_str(),
-                      args->variants[j].c_str(), g.hit_miss_rate(), g.curve_rate(), g.t_rate(), g.exact_rate());
+        if (args->json) continue;
+        std::printf("%-16s %-16s %10.6f %10.6f %10.6f %10.6f\n", args->variants[i].c_str(),
+                    args->variants[j].c_str(), g.hit_miss_rate(), g.curve_rate(), g.t_rate(), g.exact_rate());
+        for (const Agreement::Worst& w : g.worst)
+          std::printf("    worst: ray %zu: %s t %g curve %d, %s t %g curve %d\n", w.ray, args->variants[i].c_str(),
+                      double(w.t_a), w.curve_a == kNoHit ? -1 : int(w.curve_a), args->variants[j].c_str(),
+                      double(w.t_b), w.curve_b == kNoHit ? -1 : int(w.curve_b));
       }
     if (args->json) std::cout << out.dump(2) << "\n";
   });

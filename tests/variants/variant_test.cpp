@@ -181,6 +181,17 @@ TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
   EXPECT_GE(g.curve_rate(), 0.6) << g.to_json().dump();
   EXPECT_GE(g.t_rate(), 0.8) << g.to_json().dump();
   EXPECT_GT(g.both_hit, 500u) << "the scene must be hit often for the rates to mean something";
+
+  // 8-ray packets trace the same scene to the same hits.
+  VariantParams packets;
+  packets.options["packets"] = true;
+  std::unique_ptr<Variant> pv = find_variant(c.variant).make();
+  pv->build(shared, packets);
+  std::vector<Hit> packet_hits(rays.size());
+  pv->trace(rays, packet_hits);
+  Agreement pg = compare_hits(hits, packet_hits);
+  EXPECT_GE(pg.hit_miss_rate(), 0.999) << pg.to_json().dump();
+  EXPECT_GE(pg.curve_rate(), 0.999) << pg.to_json().dump();
 }
 
 std::vector<Case> embree_cases() {
