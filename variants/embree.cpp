@@ -13,9 +13,15 @@
 #include <xmmintrin.h>
 #include <pmmintrin.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <sstream>
 
 #include "core/error.h"
 #include "variants/registry.h"
@@ -45,10 +51,12 @@ class EmbreeVariant final : public Variant {
     }
     std::string max_isa = params.options.value("max_isa", std::string(""));
     packets_ = params.options.value("packets", false);
-    std::string config = "threads=0";  // Embree's TBB build follows the caller's task arena
+    // verbose=2 makes Embree print its BVH statistics at commit (node counts
+    // by type): the only place its API gives them. We capture that output.
+    std::string config = "threads=0,verbose=2";  // threads=0: Embree's TBB build follows the caller
     if (accel != "default") config += ",hair_accel=" + accel;
     if (!max_isa.empty()) config += ",max_isa=" + max_isa;
-    device_ = rtcNewDevice(config.c_str());
+    capture_stdout([&] { device_ = rtcNewDevice(config.c_str()); });
     if (!device_) throw Error("embree: rtcNewDevice(\"" + config + "\") failed: " + error_string());
     rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeVariant::monitor, this);
 
@@ -76,20 +84,21 @@ class EmbreeVariant final : public Variant {
 
     bytes_ = 0;
     auto t1 = std::chrono::steady_clock::now();
-    rtcCommitScene(scene_);
+    std::string log = capture_stdout([&] { rtcCommitScene(scene_); });
     report_.build_seconds = seconds_since(t1);
+    parse_statistics(log);
     if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string());
 
     report_.primitives = n;
     report_.memory.bvh_unsplit = uint64_t(std::max<int64_t>(0, bytes_.load()));
     report_.memory.curves = n * sizeof(Curve);
     report_.memory.leaf = n * sizeof(uint32_t);  // the index buffer Embree's leaves read
-    report_.extra = {{"hair_accel", accel},
+    report_.extra.update(nlohmann::json{{"hair_accel", accel},
                      {"compact", compact_},
                      {"packets", packets_},
                      {"max_isa", max_isa.empty() ? "default" : max_isa},
                      {"embree_version", RTC_VERSION_STRING},
-                     {"tessellation_rate", 1u << params.levels}};
+                     {"tessellation_rate", 1u << params.levels}});
   }
 
   void trace(std::span<const Ray> rays, std::span<Hit> hits) const override {
@@ -126,6 +135,60 @@ class EmbreeVariant final : public Variant {
   std::vector<uint32_t> indices_;
   std::atomic<int64_t> bytes_{0};
   BuildReport report_;
+
+  /// Runs f with file descriptor 1 redirected to a temporary file; returns what was written.
+  static std::string capture_stdout(const std::function<void()>& f) {
+    std::fflush(stdout);
+    std::cout.flush();
+    FILE* tmp = std::tmpfile();
+    int saved = tmp ? ::dup(1) : -1;
+    if (saved < 0) {
+      if (tmp) std::fclose(tmp);
+      f();
+      return {};
+    }
+    ::dup2(::fileno(tmp), 1);
+    f();
+    std::fflush(stdout);
+    std::cout.flush();
+    ::dup2(saved, 1);
+    ::close(saved);
+    std::string out;
+    std::rewind(tmp);
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, tmp)) > 0;) out.append(buf, n);
+    std::fclose(tmp);
+    return out;
+  }
+
+  /// Node counts and the BVH's name from Embree's statistics lines, e.g.
+  ///   "finished BVH8<curve8v> : ..."
+  ///   "  getAABBNodes     : sah = ..., #nodes =      67 (...)"  (axis aligned)
+  ///   "  ungetAABBNodes   : sah = ..., #nodes =       6 (...)"  (oriented)
+  ///   "  leaves           : sah = ..., #nodes =     294 (...)"
+  /// Missing lines leave the counts absent.
+  void parse_statistics(const std::string& log) {
+    std::istringstream in(log);
+    for (std::string line; std::getline(in, line);) {
+      auto count = [&]() -> std::optional<uint64_t> {
+        size_t at = line.find("#nodes =");
+        if (at == std::string::npos) return std::nullopt;
+        return std::strtoull(line.c_str() + at + 8, nullptr, 10);
+      };
+      std::string key;
+      std::istringstream(line) >> key;
+      if (key == "finished") {
+        std::istringstream(line) >> key >> key;
+        report_.extra["embree_bvh"] = key;
+      } else if (key == "getAABBNodes") {
+        report_.aabb_nodes = count();
+      } else if (key == "ungetAABBNodes") {
+        report_.obb_nodes = count();
+      } else if (key == "leaves") {
+        report_.leaves = count();
+      }
+    }
+  }
 
   static bool monitor(void* self, ssize_t bytes, bool /*post*/) {
     static_cast<EmbreeVariant*>(self)->bytes_ += bytes;

@@ -171,6 +171,9 @@ TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
   const BuildReport& r = v->report();
   EXPECT_GT(r.memory.bvh_unsplit, 0u) << "the memory monitor saw Embree's BVH";
   EXPECT_EQ(r.memory.curves, shared->size() * 64);
+  ASSERT_TRUE(r.aabb_nodes && r.obb_nodes && r.leaves) << "node counts from Embree's statistics output";
+  EXPECT_GT(*r.leaves, 0u);
+  EXPECT_GT(*r.aabb_nodes + *r.obb_nodes, 0u);
   EXPECT_FALSE(v->trace_counted(std::span<const Ray>(), std::span<Hit>()).has_value()) << "no counters: absent, not zero";
   v->trace(rays, hits);
   Agreement g = compare_hits(truth, hits);
