@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "tests/test_files.h"
 #include "core/hair/load.h"
 #include "core/hair/tfx_file.h"
 
@@ -29,40 +30,13 @@ namespace fs = std::filesystem;
 
 const std::string kRatboy = HB_SHARED_DIR "/data/tressfx-ratboy/Ratboy_mohawk.tfx";
 
-/// A unique path under the temp directory, removed when the test ends.
-struct TempFile {
-  fs::path path;
-  explicit TempFile(const std::string& ext = ".tfx") {
-    static unsigned counter = 0;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("hb_") + (info ? info->name() : "test") + "_" +
-#if defined(__linux__)
-                       std::to_string(::getpid()) + "_" +
-#endif
-                       std::to_string(counter++) + ext;
-    path = fs::temp_directory_path() / name;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    fs::remove(path, ec);
-  }
-  std::string str() const { return path.string(); }
+struct TempFile : test::TempFile {
+  explicit TempFile(const std::string& ext = ".tfx") : test::TempFile(ext) {}
 };
-
-std::vector<unsigned char> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
-void patch_u32(std::vector<unsigned char>& b, size_t at, uint32_t v) {
-  for (int i = 0; i < 4; ++i) b[at + i] = uint8_t(v >> (8 * i));
-}
-void patch_f32(std::vector<unsigned char>& b, size_t at, float v) {
-  patch_u32(b, at, std::bit_cast<uint32_t>(v));
-}
+using test::patch_f32;
+using test::patch_u32;
+using test::read_bytes;
+using test::write_bytes;
 
 template <class F>
 std::string error_of(F&& f) {

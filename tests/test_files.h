@@ -1,0 +1,55 @@
+// Helpers of the file-format tests: temporary files and byte patching.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#if defined(__linux__)
+#include <unistd.h>
+#endif
+
+namespace hb::test {
+
+/// A unique path under the temp directory, removed when the test ends.
+struct TempFile {
+  std::filesystem::path path;
+  explicit TempFile(const std::string& ext) {
+    static unsigned counter = 0;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string("hb_") + (info ? info->name() : "test") + "_" +
+#if defined(__linux__)
+                       std::to_string(::getpid()) + "_" +
+#endif
+                       std::to_string(counter++) + ext;
+    path = std::filesystem::temp_directory_path() / name;
+  }
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+  std::string str() const { return path.string(); }
+};
+
+inline std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+inline void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+inline void patch_u32(std::vector<unsigned char>& b, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = uint8_t(v >> (8 * i));
+}
+inline void patch_f32(std::vector<unsigned char>& b, size_t at, float v) {
+  patch_u32(b, at, std::bit_cast<uint32_t>(v));
+}
+
+}  // namespace hb::test
