@@ -10,9 +10,6 @@
 namespace hb {
 
 namespace {
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -41,9 +38,9 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
   r.hits.resize(rays.size());
   for (unsigned i = 0; i < warmup; ++i) v.trace(rays, r.hits);
   for (unsigned i = 0; i < repetitions; ++i) {
-    double t0 = now_seconds();
+    auto t0 = std::chrono::steady_clock::now();
     v.trace(rays, r.hits);
-    r.seconds.push_back(now_seconds() - t0);
+    r.seconds.push_back(seconds_since(t0));
   }
   r.counters = v.trace_counted(rays, r.hits);
   return r;
@@ -52,9 +49,9 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
 TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels) {
   TraceResult r;
   r.hits.resize(rays.size());
-  double t0 = now_seconds();
+  auto t0 = std::chrono::steady_clock::now();
   brute_force_trace(curves, rays, r.hits, levels);
-  r.seconds.push_back(now_seconds() - t0);
+  r.seconds.push_back(seconds_since(t0));
   return r;
 }
 

@@ -12,14 +12,6 @@
 
 namespace hb {
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-/// 8×8 tiles of coherent rays are 64 consecutive rays: the grain of parallel tracing.
-constexpr size_t kTileRays = 64;
-}  // namespace
-
 void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) {
   if (params.levels > kMaxPieceLevel)
     throw Error("--levels " + std::to_string(params.levels) + " is above the supported " +

@@ -42,7 +42,6 @@ class EmbreeVariant final : public Variant {
   void build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) override {
     release();
     report_ = {};
-    curves_ = curves;
     std::string accel = params.options.value("hair_accel", std::string("default"));
     if (std::find(std::begin(kHairAccels), std::end(kHairAccels), accel) == std::end(kHairAccels)) {
       std::string known;
@@ -102,7 +101,7 @@ class EmbreeVariant final : public Variant {
   }
 
   void trace(std::span<const Ray> rays, std::span<Hit> hits) const override {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
       // Embree asks for flush-to-zero and denormals-are-zero in tracing threads.
       _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
       _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
@@ -130,8 +129,7 @@ class EmbreeVariant final : public Variant {
   bool packets_ = false;  ///< trace with rtcIntersect8 (option "packets")
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
-  std::shared_ptr<const std::vector<Curve>> curves_;
-  std::vector<Curve> vertices_;
+  std::vector<Curve> vertices_;  ///< our curves, copied with one spare for Embree's overreads
   std::vector<uint32_t> indices_;
   std::atomic<int64_t> bytes_{0};
   BuildReport report_;
@@ -193,9 +191,6 @@ class EmbreeVariant final : public Variant {
   static bool monitor(void* self, ssize_t bytes, bool /*post*/) {
     static_cast<EmbreeVariant*>(self)->bytes_ += bytes;
     return true;
-  }
-  static double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   std::string error_string() const {
     switch (rtcGetDeviceError(device_)) {

@@ -2,6 +2,7 @@
 // report statistics. Virtual dispatch happens once per batch, never per ray.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -18,6 +19,14 @@
 #include "core/ray/ray.h"
 
 namespace hb {
+
+/// 8×8 tiles of coherent rays are 64 consecutive rays: the grain of parallel tracing.
+inline constexpr size_t kTileRays = 64;
+
+/// Wall-clock seconds since t0 (build-time figures).
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 struct VariantParams {
   /// Curvature threshold θ of Algorithm 1, model units; +inf means B.

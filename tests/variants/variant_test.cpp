@@ -124,11 +124,12 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
   EXPECT_GT(hits, 0u) << "the scene must be hit at all for the comparison to mean something";
 }
 
-std::vector<Case> exact_cases() {
+/// Every registered variant whose `exact` flag is as given, on every scene.
+std::vector<Case> cases(bool exact, std::initializer_list<const char*> scenes) {
   std::vector<Case> out;
-  for (const char* s : {"random", "wavy", "curly", "fur"})
+  for (const char* s : scenes)
     for (const VariantInfo& v : variant_registry())
-      if (v.exact) out.push_back({v.name, s});
+      if (v.exact == exact) out.push_back({v.name, s});
   return out;
 }
 
@@ -138,7 +139,7 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   return n;
 }
 
-INSTANTIATE_TEST_SUITE_P(OurVariants, VariantTest, ::testing::ValuesIn(exact_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(OurVariants, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy", "curly", "fur"})), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
@@ -185,7 +186,7 @@ TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
   EXPECT_GE(g.t_rate(), 0.8) << g.to_json().dump();
   EXPECT_GT(g.both_hit, 500u) << "the scene must be hit often for the rates to mean something";
 
-  // 8-ray packets trace the same scene to the same hits.
+  // 8-ray packets trace the same scene to (all but at most 0.1% of) the same hits.
   VariantParams packets;
   packets.options["packets"] = true;
   std::unique_ptr<Variant> pv = find_variant(c.variant).make();
@@ -197,15 +198,7 @@ TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
   EXPECT_GE(pg.curve_rate(), 0.999) << pg.to_json().dump();
 }
 
-std::vector<Case> embree_cases() {
-  std::vector<Case> out;
-  for (const char* s : {"wavy", "curly", "fur", "ratboy"})
-    for (const VariantInfo& v : variant_registry())
-      if (!v.exact) out.push_back({v.name, s});
-  return out;
-}
-
-INSTANTIATE_TEST_SUITE_P(Embree, EmbreeTest, ::testing::ValuesIn(embree_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(Embree, EmbreeTest, ::testing::ValuesIn(cases(false, {"wavy", "curly", "fur", "ratboy"})), case_name);
 
 uint64_t hash_of(const std::string& variant, float theta, uint64_t seed = 1) {
   VariantParams p;
