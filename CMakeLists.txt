@@ -30,10 +30,11 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # One float semantics everywhere: no fused multiply-adds behind our back, so
 # the quantizer, the traversal and brute force see bit-identical numbers and a
 # bvh_hash does not depend on the ISA a build targets.
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+set(HB_COMMON_FLAGS -Wall -Wextra -ffp-contract=off)
 if(HAIRBENCH_NATIVE)
-  add_compile_options(-march=native)
+  list(APPEND HB_COMMON_FLAGS -march=native)
 endif()
+add_compile_options(${HB_COMMON_FLAGS})
 
 file(GLOB_RECURSE HB_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(hb_core STATIC ${HB_CORE_SOURCES})
@@ -48,6 +49,13 @@ file(GLOB_RECURSE HB_HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
 list(FILTER HB_HARNESS_SOURCES EXCLUDE REGEX ".*/(microbench/.*|main\\.cpp)$")
 add_library(hb_harness STATIC ${HB_HARNESS_SOURCES})
 target_link_libraries(hb_harness PUBLIC hb_variants CLI11::CLI11 PkgConfig::OIIO)
+# Provenance (meta.json): the source tree to ask git about, and the flags.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" HB_BUILD_TYPE_UPPER)
+list(JOIN HB_COMMON_FLAGS " " HB_COMMON_FLAGS_TEXT)
+set_property(SOURCE harness/sweep/provenance.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  HB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  HB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HB_BUILD_TYPE_UPPER}} ${HB_COMMON_FLAGS_TEXT}")
 add_executable(hairbench harness/main.cpp)
 target_link_libraries(hairbench PRIVATE hb_harness)
 
@@ -60,6 +68,7 @@ if(HAIRBENCH_TESTS)
   target_link_libraries(hairbench_tests PRIVATE hb_harness GTest::gtest_main)
   target_compile_definitions(hairbench_tests PRIVATE
     HB_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     HB_CLI="$<TARGET_FILE:hairbench>")
   include(GoogleTest)
   gtest_discover_tests(hairbench_tests DISCOVERY_TIMEOUT 60)

@@ -1,8 +1,5 @@
 #include "harness/cli.h"
 
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-
 #include <fstream>
 #include <iostream>
 
@@ -23,12 +20,6 @@ HairModel ModelArgs::load() const { return load_model(path, LoadOptions{radius, 
 
 void add_threads(CLI::App& app, unsigned& threads) {
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
-}
-
-void with_threads(unsigned threads, const std::function<void()>& f) {
-  unsigned n = threads ? threads : unsigned(tbb::info::default_concurrency());
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, n);
-  f();
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {

@@ -12,6 +12,7 @@
 
 #include "core/curve/bezier.h"
 #include "core/hair/hair_model.h"
+#include "harness/trace_run.h"
 
 namespace hb::cli {
 
@@ -28,9 +29,6 @@ struct ModelArgs {
 /// Adds --threads (0 = all cores) and returns the variable it fills.
 void add_threads(CLI::App& app, unsigned& threads);
 
-/// Runs f with at most `threads` TBB workers (0 = all).
-void with_threads(unsigned threads, const std::function<void()>& f);
-
 /// Writes JSON to path ("-" = stdout), pretty-printed.
 void write_json(const std::string& path, const nlohmann::json& j);
 
@@ -43,5 +41,8 @@ void add_trace(CLI::App& app);
 void add_variants(CLI::App& app);
 void add_demo(CLI::App& app);
 void add_validate(CLI::App& app);
+void add_sweep(CLI::App& app);
+void add_merge(CLI::App& app);
+void add_render(CLI::App& app);
 
 }  // namespace hb::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   hb::cli::add_variants(app);
   hb::cli::add_validate(app);
   hb::cli::add_demo(app);
+  hb::cli::add_sweep(app);
+  hb::cli::add_merge(app);
+  hb::cli::add_render(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

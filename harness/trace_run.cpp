@@ -1,5 +1,8 @@
 #include "harness/trace_run.h"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +20,12 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 }  // namespace
+
+void with_threads(unsigned threads, const std::function<void()>& f) {
+  unsigned n = threads ? threads : unsigned(tbb::info::default_concurrency());
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, n);
+  f();
+}
 
 std::string hash_hex(uint64_t h) {
   char buf[17];

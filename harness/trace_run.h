@@ -2,6 +2,7 @@
 // demo and (later) the sweep loop share.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -13,6 +14,9 @@
 #include "variants/registry.h"
 
 namespace hb {
+
+/// Runs f with at most `threads` TBB workers (0 = all cores).
+void with_threads(unsigned threads, const std::function<void()>& f);
 
 /// Name of the pseudo-variant that traces every curve for every ray.
 inline constexpr const char* kBruteForce = "brute-force";

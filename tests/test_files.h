@@ -37,6 +37,16 @@ struct TempFile {
   std::string str() const { return path.string(); }
 };
 
+/// A unique folder path under the temp directory (not created), removed with
+/// everything in it when the test ends.
+struct TempDir : TempFile {
+  TempDir() : TempFile(".d") {}
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 inline std::vector<unsigned char> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

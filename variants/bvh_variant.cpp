@@ -81,6 +81,6 @@ namespace hb {
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {
   bool uses_theta = c.prims == PrimitiveSet::segments;
   return {std::move(name), std::move(paper_name), std::move(description), uses_theta,
-          [c] { return std::make_unique<BvhVariant>(c); }};
+          [c] { return std::make_unique<BvhVariant>(c); }, /*exact=*/true, /*options=*/{}};
 }
 }  // namespace hb

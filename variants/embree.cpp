@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "variants/embree.h"
 #include "variants/registry.h"
 
 namespace hb {
@@ -34,6 +35,42 @@ namespace {
 const char* const kHairAccels[] = {"default", "bvh4obb.virtualcurve4v", "bvh4obb.virtualcurve4i",
                                    "bvh4obb.virtualcurve8i", "bvh8obb.virtualcurve8v"};
 
+/// Runs f with file descriptor 1 redirected to a temporary file; returns what was written.
+std::string capture_stdout(const std::function<void()>& f) {
+  std::fflush(stdout);
+  std::cout.flush();
+  FILE* tmp = std::tmpfile();
+  int saved = tmp ? ::dup(1) : -1;
+  if (saved < 0) {
+    if (tmp) std::fclose(tmp);
+    f();
+    return {};
+  }
+  ::dup2(::fileno(tmp), 1);
+  f();
+  std::fflush(stdout);
+  std::cout.flush();
+  ::dup2(saved, 1);
+  ::close(saved);
+  std::string out;
+  std::rewind(tmp);
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, tmp)) > 0;) out.append(buf, n);
+  std::fclose(tmp);
+  return out;
+}
+
+/// The options both Embree variants accept (trace's --hair-accel, --max-isa, --packets).
+std::vector<VariantOption> embree_options() {
+  return {{"hair_accel", "string", "\"default\"",
+           "Embree's hair BVH: default (its choice for the ISA), bvh4obb.virtualcurve4v, "
+           "bvh4obb.virtualcurve4i, bvh4obb.virtualcurve8i or bvh8obb.virtualcurve8v"},
+          {"max_isa", "string", "\"\"", "cap Embree's ISA (sse2, sse4.2, avx, avx2, avx512); empty = the best"},
+          {"packets", "bool", "false", "trace 8-ray packets (rtcIntersect8) instead of single rays"}};
+}
+
+const VariantInfo& embree_info(bool compact) { return find_variant(compact ? "embree-compact" : "embree"); }
+
 class EmbreeVariant final : public Variant {
  public:
   explicit EmbreeVariant(bool compact) : compact_(compact) {}
@@ -42,14 +79,15 @@ class EmbreeVariant final : public Variant {
   void build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) override {
     release();
     report_ = {};
-    std::string accel = params.options.value("hair_accel", std::string("default"));
+    const VariantInfo& info = embree_info(compact_);
+    std::string accel = option_value(info, params.options, "hair_accel").get<std::string>();
     if (std::find(std::begin(kHairAccels), std::end(kHairAccels), accel) == std::end(kHairAccels)) {
       std::string known;
       for (const char* a : kHairAccels) known += std::string(known.empty() ? "" : ", ") + a;
       throw Error("embree: unknown hair_accel '" + accel + "'; known: " + known);
     }
-    std::string max_isa = params.options.value("max_isa", std::string(""));
-    packets_ = params.options.value("packets", false);
+    std::string max_isa = option_value(info, params.options, "max_isa").get<std::string>();
+    packets_ = option_value(info, params.options, "packets").get<bool>();
     // verbose=2 makes Embree print its BVH statistics at commit (node counts
     // by type): the only place its API gives them. We capture that output.
     std::string config = "threads=0,verbose=2";  // threads=0: Embree's TBB build follows the caller
@@ -134,30 +172,6 @@ class EmbreeVariant final : public Variant {
   std::atomic<int64_t> bytes_{0};
   BuildReport report_;
 
-  /// Runs f with file descriptor 1 redirected to a temporary file; returns what was written.
-  static std::string capture_stdout(const std::function<void()>& f) {
-    std::fflush(stdout);
-    std::cout.flush();
-    FILE* tmp = std::tmpfile();
-    int saved = tmp ? ::dup(1) : -1;
-    if (saved < 0) {
-      if (tmp) std::fclose(tmp);
-      f();
-      return {};
-    }
-    ::dup2(::fileno(tmp), 1);
-    f();
-    std::fflush(stdout);
-    std::cout.flush();
-    ::dup2(saved, 1);
-    ::close(saved);
-    std::string out;
-    std::rewind(tmp);
-    char buf[4096];
-    for (size_t n; (n = std::fread(buf, 1, sizeof buf, tmp)) > 0;) out.append(buf, n);
-    std::fclose(tmp);
-    return out;
-  }
 
   /// Node counts and the BVH's name from Embree's statistics lines, e.g.
   ///   "finished BVH8<curve8v> : ..."
@@ -259,15 +273,32 @@ class EmbreeVariant final : public Variant {
 
 }  // namespace
 
+nlohmann::json embree_library_info() {
+  std::string log;
+  RTCDevice device = nullptr;
+  log = capture_stdout([&] { device = rtcNewDevice("verbose=1"); });
+  if (device) rtcReleaseDevice(device);
+  // "    Targets : SSE SSE2 ... AVX2 AVX512  (supported)": the best is the last.
+  std::string isa;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    size_t at = line.find("(supported)");
+    if (line.find("Targets") == std::string::npos || at == std::string::npos) continue;
+    std::istringstream words(line.substr(0, at));
+    for (std::string w; words >> w;) isa = w;
+  }
+  return {{"version", RTC_VERSION_STRING}, {"isa", isa}};
+}
+
 VariantInfo embree_variant() {
   return {"embree", "Embree", "Intel Embree 3's curve BVH (flat Bézier ribbons, tessellation rate 2^L): the baseline",
-          false, [] { return std::make_unique<EmbreeVariant>(false); }, /*exact=*/false};
+          false, [] { return std::make_unique<EmbreeVariant>(false); }, /*exact=*/false, embree_options()};
 }
 
 VariantInfo embree_compact_variant() {
   return {"embree-compact", "Embree compact",
           "Embree 3 with RTC_SCENE_FLAG_COMPACT: its memory-saving layout", false,
-          [] { return std::make_unique<EmbreeVariant>(true); }, /*exact=*/false};
+          [] { return std::make_unique<EmbreeVariant>(true); }, /*exact=*/false, embree_options()};
 }
 
 }  // namespace hb

@@ -33,4 +33,11 @@ const VariantInfo& find_variant(const std::string& name) {
   throw Error("unknown variant '" + name + "'; known variants: " + known);
 }
 
+nlohmann::json option_value(const VariantInfo& info, const nlohmann::json& options, const std::string& key) {
+  if (options.contains(key)) return options.at(key);
+  for (const VariantOption& o : info.options)
+    if (o.key == key) return nlohmann::json::parse(o.default_json);
+  throw Error("variant " + info.name + " has no option '" + key + "'");
+}
+
 }  // namespace hb

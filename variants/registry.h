@@ -11,6 +11,15 @@
 
 namespace hb {
 
+/// A key a variant accepts in VariantParams::options (and in a sweep config's
+/// variant entry): declared once, with its type and default, beside the variant.
+struct VariantOption {
+  std::string key;
+  std::string type;          ///< "string" or "bool"
+  std::string default_json;  ///< the default as JSON text, e.g. "\"default\"" or "false"
+  std::string doc;
+};
+
 struct VariantInfo {
   std::string name;         ///< registry name, e.g. "quant-bt"
   std::string paper_name;   ///< e.g. "Quant(Bθ)"
@@ -20,7 +29,12 @@ struct VariantInfo {
   /// Returns brute force's hits exactly (all of ours). Embree intersects its
   /// own ribbons: its agreement is measured, not asserted.
   bool exact = true;
+  std::vector<VariantOption> options;  ///< what VariantParams::options may hold
 };
+
+/// The value of option `key` in `options`, or its declared default; an
+/// hb::Error if the variant declares no such key.
+nlohmann::json option_value(const VariantInfo& info, const nlohmann::json& options, const std::string& key);
 
 /// All variants, in the order `hairbench variants` lists them.
 const std::vector<VariantInfo>& variant_registry();

@@ -1,0 +1,99 @@
+"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims} RESULTS_DIR [--out ...]"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import build_time, claims, fig1, fig4, fig5, fig6, table1
+from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load, skipped
+
+COMMANDS = {
+    "all": "everything below (and fig1 if RESULTS_DIR/renders/*.png exist) into --out DIR",
+    "fig4": "memory by category over θ per model (fig4_<model>.pdf/png), the paper's Figure 4",
+    "fig5": "MRPS over θ per ray kind (fig5.pdf/png), the paper's Figure 5",
+    "fig6": "nodes visited by type over θ (fig6.pdf/png), the paper's Figure 6",
+    "table1": "equal memory / equal performance (table1.csv, .md, .tex), the paper's Table 1",
+    "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
+    "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
+}
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m hairbench_analysis",
+                                description="Figures, Table 1 and the paper's claims from a hairbench sweep "
+                                            "(RESULTS_DIR/results.csv and meta.json).")
+    # Options a command lacks read as their defaults.
+    p.set_defaults(threads=None, variant=QUANT_BT, model=None, budget_mb=None, target_mrps=None, models=None)
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, help in COMMANDS.items():
+        s = sub.add_parser(name, help=help, description=help)
+        s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR")
+        if name == "table1":
+            s.add_argument("--out", type=Path, metavar="FILE.csv", help="the CSV; .md and .tex are written "
+                           "beside it (default RESULTS_DIR/figures/table1.csv)")
+        else:
+            s.add_argument("--out", type=Path, metavar="DIR",
+                           help="output directory (default RESULTS_DIR/figures)")
+        if name in ("all", "fig5", "table1", "claims"):
+            s.add_argument("--threads", type=int,
+                           help="MRPS measured with this many threads (default: the most in the run)")
+        if name in ("all", "fig6"):
+            s.add_argument("--variant", default=QUANT_BT, help=f"fig6's variant (default {QUANT_BT})")
+            s.add_argument("--model", help="fig6's model (default: the first of style curly, else the first)")
+        if name in ("all", "table1"):
+            s.add_argument("--budget-mb", type=float, help="equal-memory budget in MB = 1e6 bytes "
+                           "(default: the largest every variant reaches, per model)")
+            s.add_argument("--target-mrps", type=float, help="equal-performance coherent MRPS "
+                           "(default: the largest every variant reaches, per model)")
+        if name == "table1":
+            s.add_argument("--models", type=lambda s: s.split(","), metavar="A,B",
+                           help="only these models, comma-separated (default all)")
+    return p
+
+
+def steps(args, res, out: Path, table_csv: Path) -> dict:
+    """The commands as calls with their options; `all` runs them in this order."""
+    return {
+        "fig4": lambda: fig4.run(res, out),
+        "fig5": lambda: fig5.run(res, out, args.threads),
+        "fig6": lambda: fig6.run(res, out, args.variant, args.model),
+        "table1": lambda: table1.run(res, table_csv, args.budget_mb, args.target_mrps, args.threads,
+                                     args.models),
+        "build-time": lambda: build_time.run(res, out),
+        "claims": lambda: claims.run(res, out, args.threads),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        res = load(args.results_dir)
+    except ResultsError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    if args.command == "table1":
+        out = args.results_dir / FIGURES_DIR
+        table_csv = args.out or out / "table1.csv"
+    else:
+        out = args.out or args.results_dir / FIGURES_DIR
+        table_csv = out / "table1.csv"
+    todo = steps(args, res, out, table_csv)
+    if args.command == "all":
+        todo = {"fig1": lambda: fig1.run(res, out)} | todo
+    else:
+        todo = {args.command: todo[args.command]}
+    status = 0
+    for name, step in todo.items():
+        try:
+            for path in step():
+                print(f"wrote {path}")
+        except Missing as e:
+            skipped(name, str(e))
+            status = status if args.command == "all" else 1
+        except ResultsError as e:
+            if args.command != "all":
+                print(f"error: {e}", file=sys.stderr)
+                return 2
+            skipped(name, str(e))
+    return status

@@ -1,0 +1,196 @@
+"""Reads a sweep's `results.csv` and `meta.json` (schema in analysis/README.md) and selects from it.
+
+One place for the file names, the variant names the paper's comparisons use, the unit of memory,
+and the selections every figure shares: repetitions aggregated by median, one thread count, one
+row per build, one row per θ of a sweep.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+RESULTS_CSV = "results.csv"
+META_JSON = "meta.json"
+RENDERS_DIR = "renders"
+FIGURES_DIR = "figures"
+
+MB = 1e6  # bytes; the C++ summary prints MB the same way
+
+# The registry names the paper's comparisons are made of.
+AABB_B, WOOP_B = "aabb-b", "woop-b"
+AABB_BT, WOOP_BT, QUANT_BT = "aabb-bt", "woop-bt", "quant-bt"
+EMBREE = "embree"
+BT_TRIO = (AABB_BT, WOOP_BT, QUANT_BT)  # Table 1's three hierarchies over Bθ
+RAY_KINDS = ("coherent", "incoherent")
+
+# The whole schema, in the order the C++ sweep writes it.
+COLUMNS = (
+    "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays",
+    "threads", "rep", "seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
+    "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
+    "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth", "visits_aabb", "visits_quant",
+    "visits_obb", "visits_leaf", "segment_tests", "piece_tests", "hits", "hit_rate", "agree_rate",
+    "agree_exact", "bvh_hash", "levels", "leaf_size", "seed", "options", "host",
+)
+TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "ray_kind", "bvh_hash", "options", "host")
+# What the analysis reads; other columns may be absent.
+REQUIRED = (
+    "model", "style", "segments", "variant", "theta", "ray_kind", "threads", "rep", "mrps",
+    "build_s", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_total",
+    "visits_aabb", "visits_quant", "visits_obb", "visits_leaf",
+)
+RUN_KEYS = ["model", "variant", "theta", "ray_kind", "threads"]
+BUILD_KEYS = ["model", "variant", "theta"]
+
+
+class ResultsError(ValueError):
+    """The results cannot answer the question asked; the message says why."""
+
+
+class Missing(ResultsError):
+    """Rows the question needs are not in the run (a model or variant was not swept)."""
+
+
+@dataclass
+class Results:
+    dir: Path
+    reps: pd.DataFrame  # results.csv as written, one row per repetition
+    runs: pd.DataFrame  # one row per model × variant × θ × ray kind × threads, medians over reps
+    meta: dict
+
+    @property
+    def models(self) -> list[str]:
+        return list(dict.fromkeys(self.runs["model"]))
+
+    @property
+    def styles(self) -> dict[str, str]:
+        """Model → its style column (wavy, curly, fur, or a user's string), in model order."""
+        return {m: self.style(m) for m in self.models}
+
+    def style(self, model: str) -> str:
+        return self.runs.loc[self.runs["model"] == model, "style"].iloc[0]
+
+    def models_with_style(self, style: str) -> list[str]:
+        return [m for m in self.models if self.style(m) == style]
+
+
+def load(results_dir: str | Path) -> Results:
+    results_dir = Path(results_dir)
+    csv = results_dir / RESULTS_CSV
+    if not csv.is_file():
+        raise ResultsError(f"{csv}: no such file (is {results_dir} a sweep's results directory?)")
+    # Only an empty cell is "not applicable": a model called "NA" stays a name.
+    reps = pd.read_csv(csv, keep_default_na=False, na_values=[""],
+                       dtype={c: str for c in TEXT_COLUMNS})
+    missing = [c for c in REQUIRED if c not in reps.columns]
+    if missing:
+        raise ResultsError(f"{csv}: missing column(s) {', '.join(missing)}")
+    if reps.empty:
+        raise ResultsError(f"{csv}: no rows")
+    for c in reps.columns:
+        if c in TEXT_COLUMNS:
+            reps[c] = reps[c].fillna("")
+        elif c in COLUMNS and reps[c].dtype == object:  # a column not in the schema may be text
+            bad = reps.loc[pd.to_numeric(reps[c], errors="coerce").isna() & reps[c].notna(), c]
+            raise ResultsError(f"{csv}: column {c} holds a non-number, e.g. {bad.iloc[0]!r}")
+    return Results(results_dir, reps, _median_over_reps(reps), _read_meta(results_dir / META_JSON))
+
+
+def _median_over_reps(reps: pd.DataFrame) -> pd.DataFrame:
+    values = [c for c in reps.columns if c not in RUN_KEYS and c != "rep"]
+    agg = {c: "median" if pd.api.types.is_numeric_dtype(reps[c]) else "first" for c in values}
+    runs = reps.groupby(RUN_KEYS, dropna=False, sort=False).agg(agg)
+    runs["reps"] = reps.groupby(RUN_KEYS, dropna=False, sort=False).size()
+    return runs.reset_index()
+
+
+def _read_meta(path: Path) -> dict:
+    if not path.is_file():
+        print(f"note: {path} not found; run information left out")
+        return {}
+    try:
+        meta = json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise ResultsError(f"{path}: not JSON ({e})") from e
+    return meta if isinstance(meta, dict) else {}
+
+
+def describe_run(meta: dict) -> str:
+    """One line naming the run, from whatever meta.json holds."""
+    config = meta.get("config") if isinstance(meta.get("config"), dict) else {}
+    git = meta.get("git")
+    if isinstance(git, dict):
+        git = git.get("commit") or git.get("describe")
+    cpu = meta.get("cpu")
+    if isinstance(cpu, dict):
+        cpu = f"{cpu.get('model', '?')}, {cpu['cores']} cores" if cpu.get("cores") else cpu.get("model")
+    parts = [("config", config.get("name")), ("git", git), ("cpu", cpu),
+             ("start", meta.get("start"))]
+    return ", ".join(f"{k} {v}" for k, v in parts if v) or "no run information (meta.json)"
+
+
+def at_threads(runs: pd.DataFrame, threads: int | None = None) -> tuple[pd.DataFrame, int]:
+    """The rows measured with `threads` threads (default: the most threads in the run)."""
+    available = sorted(int(t) for t in runs["threads"].dropna().unique())
+    if not available:
+        raise Missing("no thread counts in the run")
+    if threads is None:
+        threads = available[-1]
+    elif threads not in available:
+        raise Missing(f"no rows with {threads} threads; the run has {available}")
+    return runs[runs["threads"] == threads], threads
+
+
+def builds(runs: pd.DataFrame) -> pd.DataFrame:
+    """One row per build (model × variant × θ): memory, sizes and build times."""
+    return runs.groupby(BUILD_KEYS, dropna=False, sort=False).first().reset_index()
+
+
+def rows(df: pd.DataFrame, model: str, variant: str) -> pd.DataFrame:
+    sel = df[(df["model"] == model) & (df["variant"] == variant)]
+    if sel.empty:
+        raise Missing(f"no rows of {variant} on model {model}")
+    return sel
+
+
+def present(df: pd.DataFrame, model: str, variants) -> list[str]:
+    """Those of `variants` with rows on `model`, in the given order."""
+    have = set(df.loc[df["model"] == model, "variant"])
+    return [v for v in variants if v in have]
+
+
+def ray_kinds(df: pd.DataFrame) -> list[str]:
+    """The ray kinds in `df`: coherent, incoherent, then any others."""
+    have = list(dict.fromkeys(df["ray_kind"]))
+    return [k for k in RAY_KINDS if k in have] + [k for k in have if k not in RAY_KINDS]
+
+
+def swept(df: pd.DataFrame) -> list[str]:
+    """Variants with a θ (over Bθ), in order of appearance."""
+    return list(dict.fromkeys(df.loc[df["theta"].notna(), "variant"]))
+
+
+def references(df: pd.DataFrame) -> list[str]:
+    """Variants without a θ (over B, and Embree), in order of appearance."""
+    return list(dict.fromkeys(df.loc[df["theta"].isna(), "variant"]))
+
+
+def per_theta(runs_t: pd.DataFrame, model: str, variant: str) -> pd.DataFrame:
+    """One row per θ, largest θ first: theta, mem_mb and the MRPS of each ray kind as a column.
+
+    `runs_t` holds one thread count (see at_threads). A variant over B gives one row, θ = NaN.
+    """
+    sel = rows(runs_t, model, variant)
+    b = builds(sel)
+    table = pd.DataFrame({"theta": b["theta"], "mem_mb": b["mem_total"] / MB})
+    for kind in dict.fromkeys(sel["ray_kind"]):
+        mrps = sel.loc[sel["ray_kind"] == kind, ["theta", "mrps"]].rename(columns={"mrps": kind})
+        table = table.merge(mrps, on="theta", how="left")  # merge matches NaN θ with NaN θ
+    return table.sort_values("theta", ascending=False, ignore_index=True)
+
+
+def skipped(what: str, why: str) -> None:
+    print(f"skipped {what}: {why}")

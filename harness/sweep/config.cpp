@@ -1,0 +1,333 @@
+#include "harness/sweep/config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/hair/generate.h"
+#include "variants/registry.h"
+
+namespace hb {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<ConfigKey>& config_keys() {
+  static const std::vector<ConfigKey> keys = {
+      {"", "name", "string", "null", "the sweep's name: default output folder results/<name>/ (default: the file's name without .json)"},
+      {"", "models", "array", "", "the models, each an object (models[] below)"},
+      {"", "variants", "array", "", "variant names, or objects with a name (variants[] below); `hairbench variants` lists them"},
+      {"", "rays", "object", "{}", "the ray sets (rays below)"},
+      {"", "threads", "integer list", "[0]", "thread counts to trace with, each a separate row (0 = all cores)"},
+      {"", "warmup", "integer", "1", "untimed passes over a ray set before the timed ones"},
+      {"", "repetitions", "integer", "5", "timed passes over a ray set: one results row each"},
+      {"", "levels", "integer", "3", "L: each curve or segment is tested as 2^L line pieces"},
+      {"", "leaf_size", "integer", "4", "most primitives per BVH leaf (1-16)"},
+      {"", "seed", "integer", "1", "seed of the builds' random choices"},
+      {"", "reference", "string", "null", "label of the variant whose hits the others are compared with (default: the first)"},
+      {"", "heatmaps", "bool", "false", "also write heatmaps/<model>-<variant>[-θ].png of traversal cost per pixel"},
+      {"", "renders", "bool", "false", "also write renders/<model>.png, a shaded image of each model"},
+      {"models[]", "name", "string", "", "unique name: the `model` column"},
+      {"models[]", "generate", "object", "null", "generate the model (models[].generate below); exactly one of generate and file"},
+      {"models[]", "file", "string", "null", ".hair or .tfx file, relative to the config file's folder"},
+      {"models[]", "style", "string", "null", "the `style` column (default: generate.style, else empty); the analysis draws wavy, curly and fur with the paper's line styles"},
+      {"models[]", "radius", "number", "0", "strand radius in model units (required for .tfx; for .hair > 0 replaces the file's thickness)"},
+      {"models[]", "densify", "integer", "0", "add this many follower strands around every strand"},
+      {"models[]", "model_seed", "integer", "1", "seed of densify"},
+      {"models[]", "thetas", "number list", "[]", "θ of Algorithm 1 (model units, each > 0) for the variants built per θ; required when there are any"},
+      {"models[].generate", "style", "string", "", "wavy, curly or fur"},
+      {"models[].generate", "strands", "integer", "0", "strands to generate (0 = the paper's count: wavy 34000, curly 45000, fur 250000)"},
+      {"models[].generate", "seed", "integer", "1", "seed of the generator"},
+      {"variants[]", "name", "string", "", "registry name (`hairbench variants`)"},
+      {"variants[]", "label", "string", "null", "the `variant` column (default: name); needed to run one variant twice with different options"},
+      {"rays", "coherent", "object or null", "{}", "primary rays of the model's camera in 8×8 tiles; null = not run"},
+      {"rays", "incoherent", "object or null", "{}", "one secondary ray per primary hit, uniform directions; null = not run"},
+      {"rays.coherent", "width", "integer", "1024", "image width in pixels"},
+      {"rays.coherent", "height", "integer", "1024", "image height in pixels"},
+      {"rays.incoherent", "width", "integer", "null", "width of the primary image they start from (default: rays.coherent's)"},
+      {"rays.incoherent", "height", "integer", "null", "height of that image (default: rays.coherent's)"},
+      {"rays.incoherent", "seed", "integer", "1", "seed of the directions"},
+      {"rays.incoherent", "tnear", "number", "0", "tnear of the secondary rays (≤ 0: twice the largest strand radius)"},
+  };
+  return keys;
+}
+
+std::string config_keys_markdown() {
+  std::ostringstream md;
+  std::string_view section = "-";
+  for (const ConfigKey& k : config_keys()) {
+    if (k.section != section) {
+      section = k.section;
+      md << "\n### " << (section.empty() ? "top level" : "`" + std::string(section) + "`") << "\n\n"
+         << "| key | type | default | meaning |\n|---|---|---|---|\n";
+    }
+    md << "| `" << k.key << "` | " << k.type << " | " << (k.default_json.empty() ? "required" : "`" + std::string(k.default_json) + "`")
+       << " | " << k.doc << " |\n";
+  }
+  for (const VariantInfo& v : variant_registry()) {
+    if (v.options.empty()) continue;
+    md << "\n### `variants[]` options of `" << v.name << "`\n\n| key | type | default | meaning |\n|---|---|---|---|\n";
+    for (const VariantOption& o : v.options)
+      md << "| `" << o.key << "` | " << o.type << " | `" << o.default_json << "` | " << o.doc << " |\n";
+  }
+  return md.str();
+}
+
+namespace {
+
+/// One JSON object of a config, read against its section's declared keys.
+/// Every value read (or defaulted) is recorded in `as_run`.
+class Section {
+ public:
+  Section(const json& j, std::string path, std::string section, const std::string& source,
+          std::vector<std::string_view> extra_keys = {})
+      : j_(j), path_(std::move(path)), section_(std::move(section)), source_(source) {
+    if (!j.is_object()) fail(path_, "expected an object, got " + std::string(j.type_name()));
+    for (const auto& [key, v] : j.items()) {
+      bool known = std::find(extra_keys.begin(), extra_keys.end(), key) != extra_keys.end();
+      for (const ConfigKey& k : config_keys()) known = known || (k.section == section_ && k.key == key);
+      if (!known) fail(at(key), "unknown key; known keys here: " + known_keys(extra_keys));
+    }
+  }
+
+  /// The value of `key`, or its declared default (an error if it is required).
+  json get(std::string_view key) {
+    const ConfigKey& spec = find(key);
+    json v;
+    if (j_.contains(key)) {
+      v = j_.at(std::string(key));
+    } else if (spec.default_json.empty()) {
+      fail(at(key), "missing (required)");
+    } else {
+      v = json::parse(spec.default_json);
+    }
+    check_type(v, spec.type, at(key), spec.default_json == "null");
+    as_run[std::string(key)] = v;
+    return v;
+  }
+  std::string string(std::string_view key) {
+    json v = get(key);
+    return v.is_null() ? std::string() : v.get<std::string>();
+  }
+  uint64_t integer(std::string_view key) { return get(key).get<uint64_t>(); }
+
+  std::string at(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
+  [[noreturn]] void fail(const std::string& path, const std::string& msg) const {
+    throw Error(source_ + ": " + path + ": " + msg);
+  }
+
+  json as_run = json::object();
+
+ private:
+  const ConfigKey& find(std::string_view key) const {
+    for (const ConfigKey& k : config_keys())
+      if (k.section == section_ && k.key == key) return k;
+    throw std::logic_error("undeclared config key " + std::string(section_) + "." + std::string(key));
+  }
+  std::string known_keys(const std::vector<std::string_view>& extra) const {
+    std::string s;
+    for (const ConfigKey& k : config_keys())
+      if (k.section == section_) s += (s.empty() ? "" : ", ") + std::string(k.key);
+    for (std::string_view k : extra) s += ", " + std::string(k);
+    return s;
+  }
+  void check_type(const json& v, std::string_view type, const std::string& path, bool nullable) const {
+    if (v.is_null() && (nullable || type.ends_with("or null"))) return;
+    auto is_count = [](const json& x) { return x.is_number_unsigned() || (x.is_number_integer() && x.get<int64_t>() >= 0); };
+    auto list_of = [&](auto pred, const char* what) {
+      if (!v.is_array()) fail(path, std::string("expected a list of ") + what + ", got " + v.type_name());
+      for (size_t i = 0; i < v.size(); ++i)
+        if (!pred(v[i])) fail(path + "[" + std::to_string(i) + "]", std::string("expected ") + what + ", got " + v[i].dump());
+    };
+    bool ok = true;
+    if (type == "string") ok = v.is_string();
+    else if (type == "number") ok = v.is_number();
+    else if (type == "integer") ok = is_count(v);
+    else if (type == "bool") ok = v.is_boolean();
+    else if (type.starts_with("object")) ok = v.is_object();
+    else if (type == "array") ok = v.is_array();
+    else if (type == "number list") list_of([](const json& x) { return x.is_number(); }, "numbers");
+    else if (type == "integer list") list_of(is_count, "non-negative integers");
+    if (!ok) fail(path, "expected " + std::string(type) + (type == "integer" ? " ≥ 0" : "") + ", got " + v.dump());
+  }
+
+  json j_;  // a copy: sections are often made from temporaries
+  std::string path_;
+  std::string section_;
+  const std::string& source_;
+};
+
+std::string index_path(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
+
+ModelConfig parse_model(const json& j, const std::string& path, const std::string& source, json& as_run) {
+  Section s(j, path, "models[]", source);
+  ModelConfig m;
+  m.name = s.string("name");
+  if (m.name.empty()) s.fail(s.at("name"), "must not be empty");
+  json gen = s.get("generate");
+  std::string file = s.string("file");
+  if (gen.is_null() == file.empty())
+    s.fail(path, "give exactly one of \"generate\" and \"file\"");
+  if (!gen.is_null()) {
+    Section g(gen, s.at("generate"), "models[].generate", source);
+    ModelConfig::Generate out;
+    out.style = g.string("style");
+    try {
+      parse_style(out.style);
+    } catch (const Error& e) {
+      g.fail(g.at("style"), e.what());
+    }
+    out.strands = unsigned(g.integer("strands"));
+    out.seed = g.integer("seed");
+    m.generate = out;
+    s.as_run["generate"] = g.as_run;
+  } else {
+    fs::path p(file);
+    if (p.is_relative()) p = fs::path(source).parent_path() / p;
+    m.file = p.lexically_normal().string();
+    if (!fs::exists(m.file)) s.fail(s.at("file"), "no such file: " + m.file);
+  }
+  m.style = s.string("style");
+  if (m.style.empty() && m.generate) m.style = m.generate->style;
+  s.as_run["style"] = m.style;
+  m.radius = s.get("radius").get<float>();
+  if (!(m.radius >= 0)) s.fail(s.at("radius"), "must be ≥ 0");
+  m.densify = unsigned(s.integer("densify"));
+  m.model_seed = s.integer("model_seed");
+  json thetas = s.get("thetas");
+  for (size_t i = 0; i < thetas.size(); ++i) {
+    float t = thetas[i].get<float>();
+    if (!(t > 0) || !std::isfinite(t)) s.fail(index_path(s.at("thetas"), i), "θ must be > 0 and finite, got " + thetas[i].dump());
+    if (std::find(m.thetas.begin(), m.thetas.end(), t) != m.thetas.end())
+      s.fail(index_path(s.at("thetas"), i), "θ " + thetas[i].dump() + " is listed twice");
+    m.thetas.push_back(t);
+  }
+  as_run = s.as_run;
+  return m;
+}
+
+VariantConfig parse_variant(const json& j, const std::string& path, const std::string& source, json& as_run) {
+  json obj = j.is_string() ? json{{"name", j}} : j;
+  if (!obj.is_object()) throw Error(source + ": " + path + ": expected a variant name or an object, got " + j.dump());
+  // Look the variant up first: its declared options are keys of this object too.
+  if (!obj.contains("name") || !obj["name"].is_string()) throw Error(source + ": " + path + ".name: missing (required)");
+  const VariantInfo* info = nullptr;
+  try {
+    info = &find_variant(obj["name"].get<std::string>());
+  } catch (const Error& e) {
+    throw Error(source + ": " + path + ".name: " + e.what());
+  }
+  std::vector<std::string_view> option_keys;
+  for (const VariantOption& o : info->options) option_keys.push_back(o.key);
+  Section s(obj, path, "variants[]", source, option_keys);
+  VariantConfig v;
+  v.name = s.string("name");
+  v.label = s.string("label");
+  if (v.label.empty()) v.label = v.name;
+  s.as_run["label"] = v.label;
+  for (const VariantOption& o : info->options) {
+    json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
+    bool ok = o.type == "bool" ? value.is_boolean() : value.is_string();
+    if (!ok) s.fail(s.at(o.key), "expected " + o.type + ", got " + value.dump());
+    v.options[o.key] = value;
+    s.as_run[o.key] = value;
+  }
+  as_run = s.as_run;
+  return v;
+}
+
+std::optional<RayKindConfig> parse_rays(Section& rays, std::string_view kind, const RayKindConfig* coherent,
+                                        const std::string& source, json& as_run) {
+  json j = rays.get(kind);
+  if (j.is_null()) return std::nullopt;
+  Section s(j, rays.at(kind), "rays." + std::string(kind), source);
+  RayKindConfig r;
+  json w = s.get("width"), h = s.get("height");
+  r.width = w.is_null() ? coherent->width : w.get<unsigned>();
+  r.height = h.is_null() ? coherent->height : h.get<unsigned>();
+  if (r.width == 0 || r.height == 0) s.fail(rays.at(kind), "width and height must be at least 1");
+  if (kind == "incoherent") {
+    r.seed = s.integer("seed");
+    r.tnear = s.get("tnear").get<float>();
+  }
+  as_run = s.as_run;
+  return r;
+}
+
+}  // namespace
+
+SweepConfig parse_sweep_config(const json& j, const std::string& source) {
+  Section top(j, "", "", source);
+  SweepConfig c;
+  c.source = source;
+  c.name = top.string("name");
+  if (c.name.empty()) c.name = fs::path(source).stem().string();
+  top.as_run["name"] = c.name;
+
+  json models = top.get("models");
+  if (models.empty()) top.fail("models", "at least one model is needed");
+  for (size_t i = 0; i < models.size(); ++i) {
+    std::string path = index_path("models", i);
+    c.models.push_back(parse_model(models[i], path, source, top.as_run["models"][i]));
+    for (size_t k = 0; k < i; ++k)
+      if (c.models[k].name == c.models[i].name)
+        top.fail(path + ".name", "'" + c.models[i].name + "' is also models[" + std::to_string(k) + "]'s name");
+  }
+
+  json variants = top.get("variants");
+  if (variants.empty()) top.fail("variants", "at least one variant is needed");
+  bool any_theta = false;
+  for (size_t i = 0; i < variants.size(); ++i) {
+    std::string path = index_path("variants", i);
+    c.variants.push_back(parse_variant(variants[i], path, source, top.as_run["variants"][i]));
+    any_theta = any_theta || find_variant(c.variants[i].name).uses_theta;
+    for (size_t k = 0; k < i; ++k)
+      if (c.variants[k].label == c.variants[i].label)
+        top.fail(path, "label '" + c.variants[i].label + "' is also variants[" + std::to_string(k) +
+                           "]'s; give one of them a \"label\"");
+  }
+  if (any_theta)
+    for (size_t i = 0; i < c.models.size(); ++i)
+      if (c.models[i].thetas.empty())
+        top.fail(index_path("models", i) + ".thetas", "empty, but the config has variants built per θ");
+
+  Section rays(top.get("rays"), "rays", "rays", source);
+  c.coherent = parse_rays(rays, "coherent", nullptr, source, rays.as_run["coherent"]);
+  if (!c.coherent) rays.fail("rays.coherent", "is needed: incoherent rays and renders start from its image");
+  c.incoherent = parse_rays(rays, "incoherent", &*c.coherent, source, rays.as_run["incoherent"]);
+  top.as_run["rays"] = rays.as_run;
+
+  for (uint64_t t : top.get("threads")) c.threads.push_back(unsigned(t));
+  if (c.threads.empty()) top.fail("threads", "at least one thread count is needed");
+  c.warmup = unsigned(top.integer("warmup"));
+  c.repetitions = unsigned(top.integer("repetitions"));
+  if (c.repetitions == 0) top.fail("repetitions", "must be at least 1");
+  c.levels = unsigned(top.integer("levels"));
+  c.leaf_size = unsigned(top.integer("leaf_size"));
+  if (c.leaf_size < 1 || c.leaf_size > 16) top.fail("leaf_size", "must be 1-16");
+  c.seed = top.integer("seed");
+  c.reference = top.string("reference");
+  if (c.reference.empty()) c.reference = c.variants.front().label;
+  if (std::none_of(c.variants.begin(), c.variants.end(), [&](const VariantConfig& v) { return v.label == c.reference; }))
+    top.fail("reference", "'" + c.reference + "' is not the label of a variant in this config");
+  top.as_run["reference"] = c.reference;
+  c.heatmaps = top.get("heatmaps").get<bool>();
+  c.renders = top.get("renders").get<bool>();
+  c.as_run = top.as_run;
+  return c;
+}
+
+SweepConfig read_sweep_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open the config");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error(path + ": not valid JSON (" + e.what() + ")");
+  }
+  return parse_sweep_config(j, path);
+}
+
+}  // namespace hb

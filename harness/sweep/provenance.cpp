@@ -1,0 +1,95 @@
+#include "harness/sweep/provenance.h"
+
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include <tbb/info.h>
+
+#include "variants/embree.h"
+
+namespace hb {
+
+namespace {
+
+/// stdout of a shell command, trailing newline removed; empty if it fails.
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
+  if (!p) return out;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  int status = ::pclose(p);
+  if (status != 0) return {};
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+/// The first "key : value" of /proc/cpuinfo for each key asked.
+std::string cpuinfo(const std::string& key) {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key, 0) != 0) continue;
+    size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string v = line.substr(colon + 1);
+    return v.empty() ? v : v.substr(v.find_first_not_of(' ') == std::string::npos ? 0 : v.find_first_not_of(' '));
+  }
+  return {};
+}
+
+nlohmann::json git_info() {
+  std::string dir = HB_SOURCE_DIR;
+  std::string commit = run("git -C '" + dir + "' rev-parse HEAD");
+  if (commit.empty()) return {{"commit", nullptr}, {"dirty", nullptr}, {"source_dir", dir}};
+  std::string status = run("git -C '" + dir + "' status --porcelain --untracked-files=no");
+  return {{"commit", commit}, {"dirty", !status.empty()}, {"source_dir", dir},
+          {"describe", run("git -C '" + dir + "' log -1 --format=%s")}};
+}
+
+#ifdef __clang__
+constexpr const char* kCompiler = "clang " __VERSION__;
+#else
+constexpr const char* kCompiler = "GCC " __VERSION__;
+#endif
+
+}  // namespace
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string iso_time_now() {
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  ::localtime_r(&now, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S%z", &tm);
+  return buf;
+}
+
+nlohmann::json provenance() {
+  utsname u{};
+  ::uname(&u);
+  return {
+      {"git", git_info()},
+      {"host", host_name()},
+      {"cpu", {{"model", cpuinfo("model name")},
+               {"flags", cpuinfo("flags")},
+               {"cores", std::thread::hardware_concurrency()},
+               {"tbb_concurrency", tbb::info::default_concurrency()}}},
+      {"compiler", {{"version", kCompiler}, {"build_type", HB_BUILD_TYPE}, {"flags", HB_CXX_FLAGS}}},
+      {"embree", embree_library_info()},
+      {"os", {{"sysname", u.sysname}, {"release", u.release}, {"version", u.version}, {"machine", u.machine},
+              {"pretty_name", run(". /etc/os-release && echo \"$PRETTY_NAME\"")}}},
+  };
+}
+
+}  // namespace hb

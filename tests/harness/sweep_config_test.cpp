@@ -1,0 +1,130 @@
+// Sweep configs: every error names the file and the JSON path; defaults fill
+// in from the one key table; configs/README.md is that table; the shipped
+// configs parse.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "harness/sweep/config.h"
+#include "harness/sweep/runner.h"
+
+namespace hb {
+namespace {
+
+using nlohmann::json;
+
+json minimal() {
+  return json::parse(R"({
+    "models": [{"name": "a", "generate": {"style": "curly", "strands": 10}, "thetas": [0.05, 0.025]},
+               {"name": "b", "generate": {"style": "fur", "strands": 10}, "thetas": [0.1]}],
+    "variants": ["aabb-b", "quant-bt", {"name": "embree", "hair_accel": "bvh4obb.virtualcurve4v"}]
+  })");
+}
+
+/// The message of the hb::Error that parsing j throws ("" if none).
+std::string error_of(const json& j) {
+  try {
+    parse_sweep_config(j, "/cfg/test.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SweepConfig, DefaultsFromTheKeyTable) {
+  SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
+  EXPECT_EQ(c.name, "test");
+  EXPECT_EQ(c.repetitions, 5u);
+  EXPECT_EQ(c.warmup, 1u);
+  EXPECT_EQ(c.levels, 3u);
+  EXPECT_EQ(c.leaf_size, 4u);
+  ASSERT_TRUE(c.coherent && c.incoherent);
+  EXPECT_EQ(c.coherent->width, 1024u);
+  EXPECT_EQ(c.incoherent->width, 1024u);  // follows coherent
+  EXPECT_EQ(c.threads, std::vector<unsigned>{0});
+  EXPECT_EQ(c.reference, "aabb-b");
+  EXPECT_EQ(c.models[0].style, "curly");
+  EXPECT_EQ(c.variants[2].label, "embree");
+  EXPECT_EQ(c.variants[2].options["hair_accel"], "bvh4obb.virtualcurve4v");
+  EXPECT_EQ(c.variants[2].options["packets"], false);  // declared default filled in
+  EXPECT_EQ(c.as_run["repetitions"], 5);
+  EXPECT_EQ(c.as_run["models"][1]["generate"]["seed"], 1);
+}
+
+TEST(SweepConfig, ErrorsNameTheJsonPath) {
+  struct Case {
+    std::function<void(json&)> edit;
+    std::string expected;
+  };
+  std::vector<Case> cases = {
+      {[](json& j) { j["models"][1]["colour"] = 1; }, "/cfg/test.json: models[1].colour: unknown key"},
+      {[](json& j) { j["models"][0]["thetas"][1] = -0.5; }, "models[0].thetas[1]: θ must be > 0"},
+      {[](json& j) { j["models"][0]["thetas"][1] = 0; }, "models[0].thetas[1]: θ must be > 0"},
+      {[](json& j) { j["models"][0]["thetas"][1] = "small"; }, "models[0].thetas[1]: expected numbers"},
+      {[](json& j) { j["models"][0]["thetas"] = json::array(); }, "models[0].thetas: empty"},
+      {[](json& j) { j["variants"][1] = "quant-xt"; }, "variants[1].name: unknown variant 'quant-xt'"},
+      {[](json& j) { j["variants"][2]["hair_accel"] = 3; }, "variants[2].hair_accel: expected string"},
+      {[](json& j) { j["variants"][2]["speed"] = true; }, "variants[2].speed: unknown key"},
+      {[](json& j) { j["variants"].push_back("aabb-b"); }, "variants[3]: label 'aabb-b' is also variants[0]'s"},
+      {[](json& j) { j["repetitions"] = "5"; }, "repetitions: expected integer"},
+      {[](json& j) { j["repetitions"] = 0; }, "repetitions: must be at least 1"},
+      {[](json& j) { j["threads"] = {2, -1}; }, "threads[1]: expected non-negative integers"},
+      {[](json& j) { j["rays"] = {{"coherent", {{"width", 0}}}}; }, "rays.coherent: width and height must be at least 1"},
+      {[](json& j) { j["rays"] = {{"incoherent", {{"fov", 3}}}}; }, "rays.incoherent.fov: unknown key"},
+      {[](json& j) { j["models"][0]["generate"]["style"] = "afro"; }, "models[0].generate.style: unknown hair style"},
+      {[](json& j) { j["models"][0]["file"] = "x.hair"; }, "models[0]: give exactly one of"},
+      {[](json& j) { j["models"][1].erase("generate"); j["models"][1]["file"] = "missing.tfx"; },
+       "models[1].file: no such file: /cfg/missing.tfx"},
+      {[](json& j) { j["models"][1]["name"] = "a"; }, "models[1].name: 'a' is also models[0]'s name"},
+      {[](json& j) { j.erase("models"); }, "models: missing (required)"},
+      {[](json& j) { j["reference"] = "woop-b"; }, "reference: 'woop-b' is not the label"},
+  };
+  for (const Case& c : cases) {
+    json j = minimal();
+    c.edit(j);
+    std::string msg = error_of(j);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << "expected \"" << c.expected << "\" in \"" << msg << "\"";
+  }
+}
+
+TEST(SweepConfig, ReadmeIsTheKeyTable) {
+  std::ifstream in(std::string(HB_SOURCE_DIR) + "/configs/README.md");
+  ASSERT_TRUE(in) << "configs/README.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find(config_keys_markdown()), std::string::npos)
+      << "configs/README.md lacks the current key tables: paste `hairbench sweep --keys` into it";
+}
+
+TEST(SweepConfig, ShippedConfigsParse) {
+  for (const char* name : {"quick.json", "paper.json", "bench.json"}) {
+    std::string path = std::string(HB_SOURCE_DIR) + "/configs/" + name;
+    if (!std::filesystem::exists(path)) continue;
+    EXPECT_NO_THROW(read_sweep_config(path)) << path;
+  }
+  EXPECT_NO_THROW(read_sweep_config(std::string(HB_SOURCE_DIR) + "/configs/quick.json"));
+}
+
+TEST(SweepPlan, BOnceThetaPerThetaAndShardsPartition) {
+  SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
+  std::vector<SweepJob> plan = plan_sweep(c);
+  // a: aabb-b, quant-bt × 2, embree; b: aabb-b, quant-bt × 1, embree.
+  ASSERT_EQ(plan.size(), 7u);
+  EXPECT_FALSE(std::isfinite(plan[0].theta));
+  EXPECT_EQ(plan[1].theta, 0.05f);
+  EXPECT_EQ(plan[1].key(c), "a|quant-bt|0.05");
+  for (unsigned n : {1u, 2u, 3u, 8u}) {
+    std::multiset<std::string> seen;
+    for (unsigned k = 0; k < n; ++k)
+      for (const SweepJob& j : shard_of(plan, k, n)) seen.insert(j.key(c));
+    ASSERT_EQ(seen.size(), plan.size()) << n << " shards";
+    for (const SweepJob& j : plan) EXPECT_EQ(seen.count(j.key(c)), 1u);
+  }
+  EXPECT_THROW(shard_of(plan, 2, 2), Error);
+}
+
+}  // namespace
+}  // namespace hb
