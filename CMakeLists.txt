@@ -15,6 +15,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HAIRBENCH_NATIVE "Compile for the host CPU (-march=native); the bench preset sets it" OFF)
+# The SIMD kernels (core/bvh/node_tests.h, core/intersect/line_pieces_simd.h)
+# need AVX2; x86-64-v3 (Haswell, 2013, and later) has it. Set x86-64 for an
+# older CPU: the kernels then fall back to the scalar reference.
+set(HAIRBENCH_ISA "x86-64-v3" CACHE STRING "-march= level of portable builds (x86-64-v3 for the SIMD kernels)")
 option(HAIRBENCH_TESTS "Build the GoogleTest suites" ON)
 
 find_package(Threads REQUIRED)
@@ -33,6 +37,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 set(HB_COMMON_FLAGS -Wall -Wextra -ffp-contract=off)
 if(HAIRBENCH_NATIVE)
   list(APPEND HB_COMMON_FLAGS -march=native)
+else()
+  list(APPEND HB_COMMON_FLAGS -march=${HAIRBENCH_ISA})
 endif()
 add_compile_options(${HB_COMMON_FLAGS})
 

@@ -19,6 +19,12 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   if (params.leaf_size < 1 || params.leaf_size > NodeRef::kMaxLeafSize)
     throw Error("--leaf-size " + std::to_string(params.leaf_size) + " is outside 1 … 16");
   report_ = {};
+  const VariantInfo& info = find_variant(name_);
+  std::string kernel = option_value(info, params.options, "kernel").get<std::string>();
+  if (kernel != "simd" && kernel != "scalar")
+    throw Error(name_ + ": option kernel is '" + kernel + "'; known: simd, scalar");
+  simd_ = kernel == "simd";
+  report_.extra["kernel"] = simd_ && kSimdPieces ? "simd" : "scalar";
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
@@ -51,36 +57,45 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   report_.bvh_hash = bvh_.hash();
 }
 
-void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const {
+template <bool Count, bool Simd>
+void BvhVariant::trace_with(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const {
+  tbb::combinable<TraversalCounters> per_thread;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
-    TraversalCounters unused;
+    TraversalCounters local;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
-      traverse<false>(bvh_, RayPrecomp(rays[i]), hits[i], unused);
+      traverse<Count, Simd>(bvh_, RayPrecomp(rays[i]), hits[i], local);
     }
+    if constexpr (Count) per_thread.local() += local;
   });
+  if constexpr (Count) per_thread.combine_each([&](const TraversalCounters& c) { *total += c; });
+}
+
+void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const {
+  if (simd_) trace_with<false, true>(rays, hits, nullptr);
+  else trace_with<false, false>(rays, hits, nullptr);
 }
 
 std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const {
-  tbb::combinable<TraversalCounters> per_thread;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
-    TraversalCounters& c = per_thread.local();
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      hits[i] = Hit{};
-      traverse<true>(bvh_, RayPrecomp(rays[i]), hits[i], c);
-    }
-  });
   TraversalCounters total;
-  per_thread.combine_each([&](const TraversalCounters& c) { total += c; });
+  if (simd_) trace_with<true, true>(rays, hits, &total);
+  else trace_with<true, false>(rays, hits, &total);
   return total;
 }
 
 }  // namespace hb
 
 namespace hb {
+std::vector<VariantOption> bvh_variant_options() {
+  return {{"kernel", "string", "\"simd\"",
+           "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
+           "Both give the same hits bit for bit"}};
+}
+
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {
   bool uses_theta = c.prims == PrimitiveSet::segments;
+  std::string n = name;
   return {std::move(name), std::move(paper_name), std::move(description), uses_theta,
-          [c] { return std::make_unique<BvhVariant>(c); }, /*exact=*/true, /*options=*/{}};
+          [c, n] { return std::make_unique<BvhVariant>(c, n); }, /*exact=*/true, bvh_variant_options()};
 }
 }  // namespace hb

@@ -22,7 +22,7 @@ struct Composition {
 
 class BvhVariant final : public Variant {
  public:
-  explicit BvhVariant(Composition c) : comp_(c) {}
+  BvhVariant(Composition c, std::string name) : comp_(c), name_(std::move(name)) {}
   void build(std::shared_ptr<const std::vector<Curve>> curves, const VariantParams& params) override;
   void trace(std::span<const Ray> rays, std::span<Hit> hits) const override;
   std::optional<TraversalCounters> trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const override;
@@ -30,7 +30,12 @@ class BvhVariant final : public Variant {
   const Bvh& bvh() const { return bvh_; }
 
  private:
+  template <bool Count, bool Simd>
+  void trace_with(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
+
   Composition comp_;
+  std::string name_;  ///< the registry name, for its declared options
+  bool simd_ = true;  ///< option "kernel": "simd" (default) or "scalar", the reference
   Bvh bvh_;
   BuildReport report_;
 };
@@ -40,6 +45,9 @@ class BvhVariant final : public Variant {
 #include "variants/registry.h"
 
 namespace hb {
+/// The options every composition accepts ("kernel").
+std::vector<VariantOption> bvh_variant_options();
+
 /// The registry entry of a composition; it uses θ exactly when it is over segments.
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c);
 }  // namespace hb

@@ -32,16 +32,33 @@ struct PieceWeights {
 };
 inline constexpr PieceWeights kPieceWeights{};
 
-/// A point of the curve in ray space: x, y across the ray, z the depth along
-/// it (in units of |dir|·t), w the radius.
-inline Vec4f to_ray_space(const RayPrecomp& r, Vec4f p) {
-  Vec3f q = r.space.to_local(p.xyz() - r.ray.org);
-  return {q, p.w};
+/// A curve's four control points in ray space (x, y across the ray, z the
+/// depth along it in units of |dir|·t, w the radius), structure of arrays:
+/// transformed once per curve, then every piece end point is evaluated here.
+struct RayCurve {
+  alignas(16) float x[4], y[4], z[4], w[4];
+  Vec4f eval(const BezierWeights& b) const {
+    return {b.w0 * x[0] + b.w1 * x[1] + b.w2 * x[2] + b.w3 * x[3], b.w0 * y[0] + b.w1 * y[1] + b.w2 * y[2] + b.w3 * y[3],
+            b.w0 * z[0] + b.w1 * z[1] + b.w2 * z[2] + b.w3 * z[3], b.w0 * w[0] + b.w1 * w[1] + b.w2 * w[2] + b.w3 * w[3]};
+  }
+};
+
+inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
+  RayCurve rc;
+  for (int i = 0; i < 4; ++i) {
+    Vec3f q = r.space.to_local(c.cp[i].xyz() - r.ray.org);
+    rc.x[i] = q.x;
+    rc.y[i] = q.y;
+    rc.z[i] = q.z;
+    rc.w[i] = c.cp[i].w;
+  }
+  return rc;
 }
 
 /// One thick line piece from a to b (ray space). On a hit closer than `hit`
-/// (see `closer`), within [tnear, hit.t], writes t, curve and u = u0 + v·du.
-/// Returns whether it hit.
+/// (see `closer`), within [tnear, tfar], writes t, curve and u = u0 + v·du.
+/// Returns whether it hit. The SIMD kernel (line_pieces_simd.h) performs
+/// these very operations per lane, in this order, so both give the same bits.
 inline bool intersect_piece(const RayPrecomp& r, Vec4f a, Vec4f b, uint32_t curve, float u0, float du,
                             Hit& hit) {
   // Closest approach of the piece's 2D projection to the ray (the origin).
@@ -62,7 +79,8 @@ inline bool intersect_piece(const RayPrecomp& r, Vec4f a, Vec4f b, uint32_t curv
 }
 
 /// Tests the pieces of segment `seg` of `c`: 2^(L − s) pieces for a segment
-/// of level s. Returns the number of pieces tested (for the counters).
+/// of level s. Returns the number of pieces tested (for the counters). The
+/// scalar reference; traversal uses intersect_segment_simd where available.
 inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L,
                                   Hit& hit) {
   const unsigned s = seg.level();
@@ -71,9 +89,10 @@ inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRe
   const auto& w = kPieceWeights.w[L];
   const float du = 1.0f / float(1u << L);
   const uint32_t curve = uint32_t(seg.curve());
-  Vec4f a = to_ray_space(r, eval(c, w[first]));
+  const RayCurve rc = to_ray_space(r, c);
+  Vec4f a = rc.eval(w[first]);
   for (unsigned k = 0; k < count; ++k) {
-    Vec4f b = to_ray_space(r, eval(c, w[first + k + 1]));
+    Vec4f b = rc.eval(w[first + k + 1]);
     intersect_piece(r, a, b, curve, float(first + k) * du, du, hit);
     a = b;
   }

@@ -80,10 +80,22 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     p.theta = theta;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
+    // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
+    VariantParams scalar_p = p;
+    scalar_p.options["kernel"] = "scalar";
+    std::unique_ptr<Variant> scalar = info.make();
+    scalar->build(s.curves, scalar_p);
     for (const auto& [kind, rays] : s.rays) {
-      std::vector<Hit> got(rays.size()), counted(rays.size());
+      std::vector<Hit> got(rays.size()), counted(rays.size()), reference(rays.size());
       v->trace(rays, got);
       EXPECT_TRUE(test::same_hits(rays, s.truth.at(kind), got)) << c.variant << " θ " << theta << " " << kind;
+      scalar->trace(rays, reference);
+      EXPECT_TRUE(test::same_hits(rays, reference, got, 0.0f)) << "SIMD and scalar kernels differ, " << kind;
+      size_t u_differs = 0;
+      for (size_t i = 0; i < rays.size(); ++i) u_differs += got[i].valid() && got[i].u != reference[i].u;
+      EXPECT_EQ(u_differs, 0u) << "SIMD and scalar kernels give different u, " << kind;
+      std::vector<Hit> scalar_counted(rays.size());
+      EXPECT_EQ(scalar->trace_counted(rays, scalar_counted)->visits_leaf, v->trace_counted(rays, counted)->visits_leaf);
       std::optional<TraversalCounters> counters = v->trace_counted(rays, counted);
       ASSERT_TRUE(counters.has_value());
       EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";

@@ -1,0 +1,200 @@
+// A ray against the four children of a node, for each layout: the scalar
+// reference and a 4-wide SSE version that performs the same operations per
+// lane in the same order (std::min(a, b) is _mm_min_ps(b, a), likewise max),
+// so both accept the same children with the same entry distances, bit for bit.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "core/bvh/nodes.h"
+#include "core/ray/ray.h"
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+namespace hb {
+
+/// Which children the ray enters (bit i), and where.
+struct ChildHits {
+  int mask = 0;
+  float entry[4];
+};
+
+namespace detail {
+
+/// Slack on the far slab distance: three ulps' worth (pbrt's gamma(3)) keeps
+/// the box test conservative against rounding in the distances.
+inline constexpr float kSlabSlack = 1.0f + 2.0f * 3.0f * 0x1p-24f;
+
+/// Ray against a box given per-axis distances; NaN from 0·∞ (a ray in a slab's
+/// plane) is dropped by the argument order of min/max, which is conservative.
+inline bool slab(float t0x, float t1x, float t0y, float t1y, float t0z, float t1z, float tnear, float tfar,
+                 float& entry) {
+  float lo = std::max(std::max(tnear, std::min(t0x, t1x)), std::max(std::min(t0y, t1y), std::min(t0z, t1z)));
+  float hi = std::min(std::min(tfar, std::max(t0x, t1x)), std::min(std::max(t0y, t1y), std::max(t0z, t1z)));
+  entry = lo;
+  return lo <= hi * kSlabSlack || lo <= hi;
+}
+
+inline bool slab_box(const RayPrecomp& r, const Box3f& b, float tfar, float& entry) {
+  const Vec3f o = r.ray.org, id = r.inv_dir;
+  return slab((b.lower.x - o.x) * id.x, (b.upper.x - o.x) * id.x, (b.lower.y - o.y) * id.y,
+              (b.upper.y - o.y) * id.y, (b.lower.z - o.z) * id.z, (b.upper.z - o.z) * id.z, r.ray.tnear, tfar,
+              entry);
+}
+
+inline int live_children(const NodeRef (&child)[4]) {
+  return int(!child[0].is_empty()) | int(!child[1].is_empty()) << 1 | int(!child[2].is_empty()) << 2 |
+         int(!child[3].is_empty()) << 3;
+}
+
+#if defined(__AVX2__)
+// std::min(a, b) = b < a ? b : a = _mm_min_ps(b, a); std::max(a, b) = _mm_max_ps(b, a).
+inline __m128 smin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }
+inline __m128 smax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
+
+/// detail::slab in four lanes; returns the lanes that pass.
+inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m128 t1z, float tnear, float tfar,
+                 float* entry) {
+  __m128 lo = smax(smax(_mm_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
+  __m128 hi = smin(smin(_mm_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
+  _mm_storeu_ps(entry, lo);
+  __m128 ok = _mm_or_ps(_mm_cmple_ps(lo, _mm_mul_ps(hi, _mm_set1_ps(kSlabSlack))), _mm_cmple_ps(lo, hi));
+  return _mm_movemask_ps(ok);
+}
+
+/// Slab distances of four boxes given their bounds per axis.
+inline int slab_boxes4(const RayPrecomp& r, __m128 lx, __m128 ux, __m128 ly, __m128 uy, __m128 lz, __m128 uz,
+                       float tfar, float* entry) {
+  const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
+  const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y), iz = _mm_set1_ps(r.inv_dir.z);
+  return slab4(_mm_mul_ps(_mm_sub_ps(lx, ox), ix), _mm_mul_ps(_mm_sub_ps(ux, ox), ix),
+               _mm_mul_ps(_mm_sub_ps(ly, oy), iy), _mm_mul_ps(_mm_sub_ps(uy, oy), iy),
+               _mm_mul_ps(_mm_sub_ps(lz, oz), iz), _mm_mul_ps(_mm_sub_ps(uz, oz), iz), r.ray.tnear, tfar, entry);
+}
+#endif
+
+}  // namespace detail
+
+// ---- AABBNode4 ------------------------------------------------------------
+
+inline ChildHits intersect_children_scalar(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+  ChildHits h;
+  for (int i = 0; i < 4; ++i)
+    if (!n.child[i].is_empty() && detail::slab_box(r, n.box(i), tfar, h.entry[i])) h.mask |= 1 << i;
+  return h;
+}
+
+// ---- QuantNode4: child boxes decoded from the parent's box (the frame) -----
+
+inline ChildHits intersect_children_scalar(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                           Box3f (&boxes)[4]) {
+  ChildHits h;
+  for (int i = 0; i < 4; ++i) {
+    if (n.child[i].is_empty()) continue;
+    boxes[i] = decode_child_box(n, i, frame);
+    if (detail::slab_box(r, boxes[i], tfar, h.entry[i])) h.mask |= 1 << i;
+  }
+  return h;
+}
+
+// ---- OBBNode4: the ray taken into each child's unit-box space --------------
+
+inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+  ChildHits h;
+  const Vec3f o = r.ray.org, d = r.ray.dir;
+  for (int i = 0; i < 4; ++i) {
+    if (n.child[i].is_empty()) continue;
+    // o' = M·o + T, d' = M·d.
+    float oo[3], idd[3];
+    for (int k = 0; k < 3; ++k) {
+      oo[k] = n.m[k][0][i] * o.x + n.m[k][1][i] * o.y + n.m[k][2][i] * o.z + n.m[k][3][i];
+      idd[k] = 1.0f / (n.m[k][0][i] * d.x + n.m[k][1][i] * d.y + n.m[k][2][i] * d.z);
+    }
+    if (detail::slab(-oo[0] * idd[0], (1.0f - oo[0]) * idd[0], -oo[1] * idd[1], (1.0f - oo[1]) * idd[1],
+                     -oo[2] * idd[2], (1.0f - oo[2]) * idd[2], r.ray.tnear, tfar, h.entry[i]))
+      h.mask |= 1 << i;
+  }
+  return h;
+}
+
+#if defined(__AVX2__)
+inline constexpr bool kSimdNodes = true;
+
+inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+  ChildHits h;
+  h.mask = detail::slab_boxes4(r, _mm_load_ps(n.lower_x), _mm_load_ps(n.upper_x), _mm_load_ps(n.lower_y),
+                               _mm_load_ps(n.upper_y), _mm_load_ps(n.lower_z), _mm_load_ps(n.upper_z), tfar,
+                               h.entry) &
+           detail::live_children(n.child);
+  return h;
+}
+
+inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                         Box3f (&boxes)[4]) {
+  // decode_lower(lo, step, q) = lo + float(q)·step; decode_upper = hi − float(255 − q)·step.
+  auto q4 = [](const uint8_t* q) {
+    return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(q))));
+  };
+  auto nq4 = [](const uint8_t* q) {
+    __m128i v = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(q)));
+    return _mm_cvtepi32_ps(_mm_sub_epi32(_mm_set1_epi32(255), v));
+  };
+  auto axis = [&](float lo, float hi, const uint8_t* ql, const uint8_t* qu, __m128& l, __m128& u) {
+    __m128 step = _mm_set1_ps(quant_step(lo, hi));
+    l = _mm_add_ps(_mm_set1_ps(lo), _mm_mul_ps(q4(ql), step));
+    u = _mm_sub_ps(_mm_set1_ps(hi), _mm_mul_ps(nq4(qu), step));
+  };
+  __m128 lx, ux, ly, uy, lz, uz;
+  axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);
+  axis(frame.lower.y, frame.upper.y, n.lower_y, n.upper_y, ly, uy);
+  axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
+  ChildHits h;
+  h.mask = detail::slab_boxes4(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(n.child);
+  if (h.mask) {
+    alignas(16) float b[6][4];
+    _mm_store_ps(b[0], lx), _mm_store_ps(b[1], ly), _mm_store_ps(b[2], lz);
+    _mm_store_ps(b[3], ux), _mm_store_ps(b[4], uy), _mm_store_ps(b[5], uz);
+    for (int m = h.mask; m; m &= m - 1) {
+      int i = __builtin_ctz(m);
+      boxes[i] = {{b[0][i], b[1][i], b[2][i]}, {b[3][i], b[4][i], b[5][i]}};
+    }
+  }
+  return h;
+}
+
+inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+  const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
+  const __m128 dx = _mm_set1_ps(r.ray.dir.x), dy = _mm_set1_ps(r.ray.dir.y), dz = _mm_set1_ps(r.ray.dir.z);
+  const __m128 one = _mm_set1_ps(1.0f), sign = _mm_set1_ps(-0.0f);
+  __m128 t0[3], t1[3];
+  for (int k = 0; k < 3; ++k) {
+    __m128 m0 = _mm_load_ps(n.m[k][0]), m1 = _mm_load_ps(n.m[k][1]), m2 = _mm_load_ps(n.m[k][2]);
+    __m128 oo = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, ox), _mm_mul_ps(m1, oy)), _mm_mul_ps(m2, oz)),
+                           _mm_load_ps(n.m[k][3]));
+    __m128 idd = _mm_div_ps(one, _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, dx), _mm_mul_ps(m1, dy)), _mm_mul_ps(m2, dz)));
+    t0[k] = _mm_mul_ps(_mm_xor_ps(oo, sign), idd);
+    t1[k] = _mm_mul_ps(_mm_sub_ps(one, oo), idd);
+  }
+  ChildHits h;
+  h.mask = detail::slab4(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], r.ray.tnear, tfar, h.entry) &
+           detail::live_children(n.child);
+  return h;
+}
+#else
+inline constexpr bool kSimdNodes = false;
+inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+  return intersect_children_scalar(n, r, tfar);
+}
+inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                         Box3f (&boxes)[4]) {
+  return intersect_children_scalar(n, frame, r, tfar, boxes);
+}
+inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+  return intersect_children_scalar(n, r, tfar);
+}
+#endif
+
+}  // namespace hb
