@@ -1,6 +1,7 @@
 #include "core/bvh/binned_sah_builder.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -61,9 +62,8 @@ class Builder {
 
   BuildTree run() {
     BuildTree tree;
-    tree_ = &tree;
     Range all{0, uint32_t(prims_.size()), world_bounds(0, uint32_t(prims_.size())), std::nullopt};
-    tree.root = build(all, 0);
+    tree.root = build(all, 0, tree.nodes);
     tree.prims.resize(prims_.size());
     for (size_t i = 0; i < prims_.size(); ++i) tree.prims[i] = prims_[i].ref;
     return tree;
@@ -74,7 +74,11 @@ class Builder {
   const BuilderConfig& cfg_;
   std::vector<Box3f> scratch_;  ///< per-primitive boxes in a candidate frame
   unsigned bins_;
-  BuildTree* tree_ = nullptr;
+
+  /// Ranges at least this large build their four subtrees as parallel TBB
+  /// tasks. Every random choice is keyed by its primitive range and subtrees
+  /// are appended in child order, so the tree is the serial one, node for node.
+  static constexpr uint32_t kParallelRange = 4096;
 
   Box3f world_bounds(uint32_t begin, uint32_t end) const {
     Box3f b;
@@ -273,7 +277,8 @@ class Builder {
     return best;
   }
 
-  BuildChild build(const Range& r, unsigned depth) {
+  /// The subtree of r; its inner nodes go to `nodes` in depth-first order.
+  BuildChild build(const Range& r, unsigned depth, std::vector<BuildNode>& nodes) {
     BuildChild out;
     out.count = r.size();
     out.aabb = r.aabb;
@@ -289,8 +294,8 @@ class Builder {
     if (pol.obb == ObbPlacement::inner_only && !all_inner(ranges)) ranges = partition4(r, false, depth);
     bool obb_allowed = pol.obb == ObbPlacement::anywhere || (pol.obb == ObbPlacement::inner_only && all_inner(ranges));
 
-    uint32_t index = uint32_t(tree_->nodes.size());
-    tree_->nodes.emplace_back();
+    uint32_t index = uint32_t(nodes.size());
+    nodes.emplace_back();
     BuildNode node;
     node.child_count = uint8_t(ranges.size());
     if (obb_allowed) {
@@ -304,12 +309,32 @@ class Builder {
       }
       node.oriented = cost_obb < cost_aabb;
     }
+    BuildChild built[4];
+    if (r.size() >= kParallelRange) {
+      // Each subtree into its own node list, then appended in child order:
+      // the depth-first numbering of the serial build.
+      std::vector<BuildNode> sub[4];
+      tbb::task_group tasks;
+      for (size_t i = 0; i < ranges.size(); ++i)
+        tasks.run([&, i] { built[i] = build(ranges[i], depth + 1, sub[i]); });
+      tasks.wait();
+      for (size_t i = 0; i < ranges.size(); ++i) {
+        uint32_t offset = uint32_t(nodes.size());
+        for (BuildNode& n : sub[i])
+          for (int c = 0; c < n.child_count; ++c)
+            if (!n.child[c].leaf) n.child[c].index += offset;
+        if (!built[i].leaf) built[i].index += offset;
+        nodes.insert(nodes.end(), sub[i].begin(), sub[i].end());
+      }
+    } else {
+      for (size_t i = 0; i < ranges.size(); ++i) built[i] = build(ranges[i], depth + 1, nodes);
+    }
     for (size_t i = 0; i < ranges.size(); ++i) {
       OrientedBox obb = node.child[i].obb;
-      node.child[i] = build(ranges[i], depth + 1);
+      node.child[i] = built[i];
       node.child[i].obb = obb;
     }
-    tree_->nodes[index] = node;
+    nodes[index] = node;
     out.index = index;
     return out;
   }
