@@ -10,6 +10,7 @@
 #include "core/intersect/brute_force.h"
 #include "harness/agreement.h"
 #include "harness/ray_sets.h"
+#include "harness/trace_run.h"
 #include "tests/core/bvh_invariants.h"
 #include "tests/test_util.h"
 #include "variants/bvh_variant.h"
@@ -232,6 +233,34 @@ TEST(Variants, SameSeedSameTreeOtherSeedOtherTree) {
   for (const char* v : {"woop-bt", "quant-bt"}) {
     EXPECT_EQ(hash_of(v, 0.025f, 3), hash_of(v, 0.025f, 3)) << v;
     EXPECT_NE(hash_of(v, 0.025f, 3), hash_of(v, 0.025f, 4)) << v << ": the seed drives hair-space frames";
+  }
+}
+
+// The parallel build (subtrees of 4096+ primitives as tasks) must give the
+// serial tree: the same bvh_hash and hits at any thread count.
+TEST(Variants, SameTreeAndHitsAtAnyThreadCount) {
+  auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(generate_hair(HairStyle::curly, 400, 9)));
+  RaySetConfig rc;
+  rc.width = rc.height = 64;
+  std::vector<Ray> rays = make_rays(*curves, RayKind::coherent, rc);
+  for (const char* name : {"aabb-bt", "woop-bt", "quant-bt"}) {
+    std::map<unsigned, std::pair<uint64_t, std::vector<Hit>>> by_threads;
+    for (unsigned threads : {1u, 2u, 4u}) {
+      with_threads(threads, [&] {
+        VariantParams p;
+        p.theta = 0.015f;
+        std::unique_ptr<Variant> v = find_variant(name).make();
+        v->build(curves, p);
+        ASSERT_GT(v->report().primitives, 4096u * 4) << "too small to build in parallel";
+        std::vector<Hit> hits(rays.size());
+        v->trace(rays, hits);
+        by_threads[threads] = {*v->report().bvh_hash, hits};
+      });
+    }
+    for (unsigned t : {2u, 4u}) {
+      EXPECT_EQ(by_threads[t].first, by_threads[1].first) << name << " at " << t << " threads";
+      EXPECT_TRUE(test::same_hits(rays, by_threads[1].second, by_threads[t].second, 0.0f)) << name;
+    }
   }
 }
 
