@@ -20,6 +20,7 @@ option(HAIRBENCH_NATIVE "Compile for the host CPU (-march=native); the bench pre
 # older CPU: the kernels then fall back to the scalar reference.
 set(HAIRBENCH_ISA "x86-64-v3" CACHE STRING "-march= level of portable builds (x86-64-v3 for the SIMD kernels)")
 option(HAIRBENCH_TESTS "Build the GoogleTest suites" ON)
+option(HAIRBENCH_MICROBENCH "Build the Google Benchmark microbenchmarks (the bench preset sets it)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
@@ -64,6 +65,13 @@ set_property(SOURCE harness/sweep/provenance.cpp APPEND PROPERTY COMPILE_DEFINIT
   HB_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${HB_BUILD_TYPE_UPPER}} ${HB_COMMON_FLAGS_TEXT}")
 add_executable(hairbench harness/main.cpp)
 target_link_libraries(hairbench PRIVATE hb_harness)
+
+if(HAIRBENCH_MICROBENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB HB_MICROBENCH_SOURCES CONFIGURE_DEPENDS harness/microbench/*.cpp)
+  add_executable(hairbench_microbench ${HB_MICROBENCH_SOURCES})
+  target_link_libraries(hairbench_microbench PRIVATE hb_harness benchmark::benchmark)
+endif()
 
 if(HAIRBENCH_TESTS)
   enable_testing()

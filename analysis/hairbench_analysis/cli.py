@@ -1,11 +1,11 @@
-"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims} RESULTS_DIR [--out ...]"""
+"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench} RESULTS_DIR [--out ...]"""
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
 
-from . import build_time, claims, fig1, fig4, fig5, fig6, table1
+from . import bench, build_time, claims, fig1, fig4, fig5, fig6, table1
 from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load, skipped
 
 COMMANDS = {
@@ -16,6 +16,7 @@ COMMANDS = {
     "table1": "equal memory / equal performance (table1.csv, .md, .tex), the paper's Table 1",
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
+    "bench": "issue #7's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
 }
 
 
@@ -62,6 +63,7 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
                                      args.models),
         "build-time": lambda: build_time.run(res, out),
         "claims": lambda: claims.run(res, out, args.threads),
+        "bench": lambda: bench.run(res, out),
     }
 
 
@@ -80,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         table_csv = out / "table1.csv"
     todo = steps(args, res, out, table_csv)
     if args.command == "all":
-        todo = {"fig1": lambda: fig1.run(res, out)} | todo
+        todo = {"fig1": lambda: fig1.run(res, out)} | {k: v for k, v in todo.items() if k != "bench"}
     else:
         todo = {args.command: todo[args.command]}
     status = 0

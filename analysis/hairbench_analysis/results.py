@@ -30,7 +30,7 @@ RAY_KINDS = ("coherent", "incoherent")
 COLUMNS = (
     "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays",
     "threads", "rep", "seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
-    "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
+    "build_peak_mem", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
     "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth", "visits_aabb", "visits_quant",
     "visits_obb", "visits_leaf", "segment_tests", "piece_tests", "hits", "hit_rate", "agree_rate",
     "agree_exact", "bvh_hash", "levels", "leaf_size", "seed", "options", "host",

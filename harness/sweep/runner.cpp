@@ -117,6 +117,9 @@ RaySetConfig ray_config(const SweepConfig& c, RayKind kind) {
   return rc;
 }
 
+uint64_t rss_bytes(const std::string& field);
+void reset_peak_rss();
+
 class Runner {
  public:
   Runner(const SweepConfig& c, const SweepOptions& o) : c_(c), o_(o), results_((fs::path(o.out_dir) / "results.csv").string()) {}
@@ -257,7 +260,11 @@ class Runner {
     const VariantConfig& vc = c_.variants[j.variant];
     std::unique_ptr<Variant> v = find_variant(vc.name).make();
     try {
+      reset_peak_rss();
+      uint64_t before = rss_bytes("VmRSS:");
       with_threads(build_threads_, [&] { v->build(run.curves, params_of(c_, vc, j.theta)); });
+      uint64_t peak = rss_bytes("VmHWM:");
+      build_peak_ = peak > before ? peak - before : 0;
     } catch (const Error& e) {
       throw Error(c_.source + ": variants[" + std::to_string(j.variant) + "] (" + vc.label + ") on " +
                   c_.models[j.model].name + ": " + e.what());
@@ -284,6 +291,7 @@ class Runner {
     base.set("prim_gen_s", b.prim_gen_seconds);
     base.set("compress_s", b.compress_seconds);
     base.set("build_threads", uint64_t(build_threads_));
+    if (build_peak_) base.set("build_peak_mem", build_peak_);
     const MemoryBytes& mem = b.memory;
     base.set("mem_aabb", mem.aabb);
     base.set("mem_quant", mem.quant);
@@ -370,6 +378,10 @@ class Runner {
     return s;
   }
 
+  /// Peak resident memory the last build added to the process (bytes): the
+  /// kernel's high-water mark, reset before the build, minus the resident size
+  /// before it. 0 where /proc cannot reset it.
+  mutable uint64_t build_peak_ = 0;
   const SweepConfig& c_;
   const SweepOptions& o_;
   ResultsFile results_;
@@ -377,6 +389,17 @@ class Runner {
   unsigned build_threads_ = 1;
   Progress* progress_ = nullptr;
 };
+
+/// A field of /proc/self/status in bytes ("VmRSS:", "VmHWM:"); 0 if absent.
+uint64_t rss_bytes(const std::string& field) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(field, 0) == 0) return std::stoull(line.substr(field.size())) * 1024;  // "… kB"
+  return 0;
+}
+
+/// Resets the kernel's peak-RSS mark of this process (Linux: clear_refs 5).
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return std::nan("");

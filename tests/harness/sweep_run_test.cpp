@@ -45,8 +45,8 @@ SweepConfig tiny(bool with_embree, const std::string& dir) {
   return parse_sweep_config(tiny_config(with_embree), dir + "/tiny.json");
 }
 
-/// Columns that do not depend on timing: equal between any two runs of one config.
-const std::set<std::string> kTimed = {"seconds", "mrps", "build_s", "prim_gen_s", "compress_s"};
+/// Columns that do not depend on timing or the process's memory: equal between any two runs of one config.
+const std::set<std::string> kTimed = {"seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_peak_mem"};
 
 /// The rows' untimed cells, keyed by build, ray kind, threads and repetition.
 std::map<std::string, std::vector<std::string>> untimed(const std::vector<ResultRow>& rows) {

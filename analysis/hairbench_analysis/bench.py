@@ -1,0 +1,151 @@
+"""The performance targets of issue #7 on a run of configs/bench.json, PASS / FAIL with ratios.
+
+1. Quant(Bθ) at its best θ reaches >= 1.3x embree's MRPS on curly and fur, both ray kinds, with
+   mem_total no larger than embree's (the best θ among those that satisfy the memory bound).
+2. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind.
+3. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
+   primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
+   same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
+4. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
+   model, θ and ray kind): reported as the smallest ratio per variant.
+
+All ratios are between rows of one run, MRPS are medians over repetitions. Writes bench.md.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from .results import EMBREE, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds
+
+QUANT_OVER_EMBREE = 1.3
+WOOP_OVER_EMBREE = 0.8
+BUILD_PER_PRIM = 1.5
+BUILD_PEAK = 3.0
+SCALING = 1.8
+
+
+def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str) -> pd.DataFrame:
+    sel = runs_t[(runs_t["model"] == model) & (runs_t["variant"] == variant) & (runs_t["ray_kind"] == kind)]
+    if sel.empty:
+        raise Missing(f"no {kind} rows of {variant} on {model}")
+    return sel
+
+
+def _verdict(ok: bool | None) -> str:
+    return "CANNOT JUDGE" if ok is None else ("PASS" if ok else "FAIL")
+
+
+def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    out = []
+    for m in models:
+        for kind in RAY_KINDS:
+            try:
+                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
+                q = _mrps(runs_t, m, QUANT_BT, kind)
+            except Missing as err:
+                out.append((None, f"{m} {kind}: {err}"))
+                continue
+            fits = q[q["mem_total"] <= e["mem_total"]]
+            if fits.empty:
+                out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's {e['mem_total'] / 1e6:.2f} MB"))
+                continue
+            best = fits.loc[fits["mrps"].idxmax()]
+            r = best["mrps"] / e["mrps"]
+            out.append((r >= QUANT_OVER_EMBREE,
+                        f"{m} {kind}: {QUANT_BT} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
+                        f"({best['mem_total'] / 1e6:.2f} MB) vs embree {e['mrps']:.2f} MRPS "
+                        f"({e['mem_total'] / 1e6:.2f} MB): {r:.2f}x (target {QUANT_OVER_EMBREE}x)"))
+    return out
+
+
+def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    out = []
+    for m in models:
+        for kind in RAY_KINDS:
+            try:
+                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
+                w = _mrps(runs_t, m, WOOP_B, kind).iloc[0]
+            except Missing as err:
+                out.append((None, f"{m} {kind}: {err}"))
+                continue
+            r = w["mrps"] / e["mrps"]
+            out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {WOOP_B} {w['mrps']:.2f} vs embree {e['mrps']:.2f} "
+                                              f"MRPS: {r:.2f}x (target {WOOP_OVER_EMBREE}x)"))
+    return out
+
+
+def target3(runs: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    out = []
+    b = builds(runs)
+    for m in models:
+        q = b[(b["model"] == m) & (b["variant"] == QUANT_BT)]
+        e = b[(b["model"] == m) & (b["variant"] == EMBREE)]
+        if q.empty or e.empty:
+            out.append((None, f"{m}: needs {QUANT_BT} and embree builds"))
+            continue
+        q = q.loc[q["theta"].idxmin()]
+        e = e.iloc[0]
+        per = lambda r: (r["build_s"] + r["prim_gen_s"] + r["compress_s"]) / r["segments"] * 1e6
+        ratio = per(q) / per(e)
+        line = (f"{m}: {QUANT_BT} θ={q['theta']:g} {per(q):.3f} µs per primitive ({int(q['segments'])} segments) vs "
+                f"embree {per(e):.3f} µs ({int(e['segments'])} curves), {int(q['build_threads'])} threads: "
+                f"{ratio:.2f}x (target ≤ {BUILD_PER_PRIM}x)")
+        ok = ratio <= BUILD_PER_PRIM
+        if "build_peak_mem" in q and pd.notna(q["build_peak_mem"]):
+            peak = q["build_peak_mem"] / q["mem_total"]
+            line += f"; build peak {q['build_peak_mem'] / 1e6:.1f} MB = {peak:.2f}x the structure (target < {BUILD_PEAK}x)"
+            ok = ok and peak < BUILD_PEAK
+        else:
+            line += "; no build_peak_mem in the run"
+        out.append((ok, line))
+    return out
+
+
+def target4(runs: pd.DataFrame) -> list[tuple[bool | None, str]]:
+    threads = sorted(int(t) for t in runs["threads"].unique())
+    if len(threads) < 2 or threads[0] != 1:
+        return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
+    most = threads[-1]
+    keys = ["model", "variant", "theta", "ray_kind"]
+    one = runs[runs["threads"] == 1].set_index(keys)["mrps"]
+    many = runs[runs["threads"] == most].set_index(keys)["mrps"]
+    ratio = (many / one).dropna().reset_index(name="ratio")
+    out = []
+    for v, g in ratio.groupby("variant", sort=False):
+        worst = g.loc[g["ratio"].idxmin()]
+        theta = "" if pd.isna(worst["theta"]) else f" θ={worst['theta']:g}"
+        out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread, smallest {worst['ratio']:.2f}x "
+                                              f"({worst['model']}{theta} {worst['ray_kind']}), median "
+                                              f"{g['ratio'].median():.2f}x (target {SCALING}x)"))
+    return out
+
+
+def report(res: Results) -> str:
+    runs_t, threads = at_threads(res.runs)
+    styled = res.models_with_style("curly") + res.models_with_style("fur")
+    sections = [
+        (f"1. Quant(Bθ) ≥ {QUANT_OVER_EMBREE}x embree at no more memory (curly, fur; {threads} threads)",
+         target1(runs_t, styled)),
+        (f"2. Woop(B) ≥ {WOOP_OVER_EMBREE}x embree ({threads} threads)", target2(runs_t, res.models)),
+        (f"3. Quant(Bθ) build ≤ {BUILD_PER_PRIM}x embree per primitive, peak < {BUILD_PEAK}x the structure",
+         target3(res.runs, res.models)),
+        (f"4. thread scaling ≥ {SCALING}x", target4(res.runs)),
+    ]
+    lines = [f"# Performance targets (issue #7) on {res.dir}", ""]
+    for title, checks in sections:
+        oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
+        overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
+        lines += [f"## {_verdict(overall)}: {title}", ""]
+        lines += [f"- **{_verdict(ok)}**: {text}" for ok, (_, text) in zip(oks, checks)] + [""]
+    return "\n".join(lines)
+
+
+def run(res: Results, out: Path) -> list[Path]:
+    text = report(res)
+    print(text)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "bench.md"
+    path.write_text(text)
+    return [path]

@@ -1,0 +1,25 @@
+"""The bench summary (issue #7's targets) on synthetic results with known ratios."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import synthetic
+from synthetic import SPEC, Line
+from hairbench_analysis import bench
+from hairbench_analysis.results import load
+
+
+def test_targets_on_known_ratios(tmp_path):
+    text = bench.report(load(synthetic.write(tmp_path / "run")))
+    # quant-bt within embree's 90 MB: θ 0.08 (58 MB) and 0.06 (78 MB); the best is 0.06 at 21 − 6 = 15 MRPS.
+    assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS (90.00 MB): 1.25x" in text
+    assert "## FAIL: 1." in text
+    assert "woop-b 9.00 vs embree 12.00 MRPS: 0.75x" in text and "## FAIL: 2." in text
+    assert "## PASS: 4." in text and "smallest 2.00x" in text  # one thread is half of two
+    assert "no build_peak_mem in the run" in text
+
+
+def test_a_faster_quant_passes(tmp_path):
+    fast = replace(SPEC["quant-bt"], coh=Line(30, -100), incoh=Line(15, -50))
+    text = bench.report(load(synthetic.write(tmp_path / "run", overrides={"quant-bt": fast})))
+    assert "## PASS: 1." in text, text

@@ -1,0 +1,170 @@
+// Google Benchmark microbenchmarks of the kernels and the builder, scalar
+// reference against SIMD: each node test, the piece test, one full traversal
+// per variant on a mid-size model and each build. Built by the bench preset
+// (HAIRBENCH_MICROBENCH); scripts/microbench runs it into results/bench/.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "core/bvh/node_tests.h"
+#include "core/hair/generate.h"
+#include "core/intersect/line_pieces_simd.h"
+#include "core/math/random.h"
+#include "harness/ray_sets.h"
+#include "variants/registry.h"
+
+namespace hb {
+namespace {
+
+/// Rays from a unit cube's surroundings through it, and boxes inside it.
+struct NodeScene {
+  std::vector<RayPrecomp> rays;
+  AABBNode4 aabb{};
+  OBBNode4 obb{};
+  QuantNode4 quant{};
+  Box3f frame{{0, 0, 0}, {1, 1, 1}};
+  NodeScene() {
+    Rng rng(7, 1);
+    for (int i = 0; i < 1024; ++i) {
+      Vec3f o{rng.uniform(-1, 2), rng.uniform(-1, 2), -2};
+      Vec3f target{rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)};
+      rays.emplace_back(Ray{o, target - o});
+    }
+    for (int c = 0; c < 4; ++c) {
+      Vec3f lo{rng.uniform(0, 0.5f), rng.uniform(0, 0.5f), rng.uniform(0, 0.5f)};
+      aabb.set_box(c, {lo, lo + Vec3f{0.4f, 0.4f, 0.4f}});
+      aabb.child[c] = obb.child[c] = quant.child[c] = NodeRef::leaf(uint64_t(c) * 4, 4);
+      for (int k = 0; k < 3; ++k)
+        for (int col = 0; col < 4; ++col) obb.m[k][col][c] = (k == col ? 2.0f : 0.1f * float(col)) + 0.01f * float(c);
+      quant.lower_x[c] = quant.lower_y[c] = quant.lower_z[c] = uint8_t(20 * c);
+      quant.upper_x[c] = quant.upper_y[c] = quant.upper_z[c] = uint8_t(120 + 30 * c);
+    }
+  }
+};
+const NodeScene& node_scene() {
+  static const NodeScene s;
+  return s;
+}
+
+template <bool Simd, class F>
+void run_node(benchmark::State& state, F test) {
+  const NodeScene& s = node_scene();
+  size_t i = 0;
+  for (auto _ : state) {
+    ChildHits h = test(s, s.rays[i++ & 1023]);
+    benchmark::DoNotOptimize(h);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+
+template <bool Simd>
+void BM_AabbNode4(benchmark::State& state) {
+  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
+    return Simd ? intersect_children_simd(s.aabb, r, 1e30f) : intersect_children_scalar(s.aabb, r, 1e30f);
+  });
+}
+template <bool Simd>
+void BM_ObbNode4(benchmark::State& state) {
+  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
+    return Simd ? intersect_children_simd(s.obb, r, 1e30f) : intersect_children_scalar(s.obb, r, 1e30f);
+  });
+}
+template <bool Simd>
+void BM_QuantNode4(benchmark::State& state) {
+  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
+    Box3f boxes[4];
+    return Simd ? intersect_children_simd(s.quant, s.frame, r, 1e30f, boxes)
+                : intersect_children_scalar(s.quant, s.frame, r, 1e30f, boxes);
+  });
+}
+BENCHMARK(BM_AabbNode4<false>)->Name("node/aabb4/scalar");
+BENCHMARK(BM_AabbNode4<true>)->Name("node/aabb4/simd");
+BENCHMARK(BM_ObbNode4<false>)->Name("node/obb4/scalar");
+BENCHMARK(BM_ObbNode4<true>)->Name("node/obb4/simd");
+BENCHMARK(BM_QuantNode4<false>)->Name("node/quant4/scalar");
+BENCHMARK(BM_QuantNode4<true>)->Name("node/quant4/simd");
+
+/// The 8 pieces of a whole curve (L = 3) against rays that pass near it.
+template <bool Simd>
+void BM_Pieces(benchmark::State& state) {
+  Curve c{{Vec4f{0, 0, 0, 0.05f}, Vec4f{0.3f, 0.4f, 0, 0.05f}, Vec4f{0.6f, -0.2f, 0.1f, 0.04f}, Vec4f{1, 0.1f, 0, 0.03f}}};
+  Rng rng(3, 1);
+  std::vector<RayPrecomp> rays;
+  for (int i = 0; i < 1024; ++i) rays.emplace_back(Ray{{rng.uniform(0, 1), rng.uniform(-0.3f, 0.5f), -5}, {0, 0, 1}});
+  size_t i = 0;
+  for (auto _ : state) {
+    Hit h;
+    const RayPrecomp& r = rays[i++ & 1023];
+    unsigned n = Simd ? intersect_segment_simd(r, c, SegmentRef::make(0, 0, 0), 3, h)
+                      : intersect_segment(r, c, SegmentRef::make(0, 0, 0), 3, h);
+    benchmark::DoNotOptimize(h);
+    benchmark::DoNotOptimize(n);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 8);
+}
+BENCHMARK(BM_Pieces<false>)->Name("pieces/curve8/scalar");
+BENCHMARK(BM_Pieces<true>)->Name("pieces/curve8/simd");
+
+/// A mid-size model: 1000 curly strands (22,000 curves), 256² coherent rays.
+struct ModelScene {
+  std::shared_ptr<const std::vector<Curve>> curves;
+  std::vector<Ray> rays;
+  ModelScene() {
+    curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(generate_hair(HairStyle::curly, 1000, 1)));
+    RaySetConfig rc;
+    rc.width = rc.height = 256;
+    rays = make_rays(*curves, RayKind::coherent, rc);
+  }
+};
+const ModelScene& model_scene() {
+  static const ModelScene s;
+  return s;
+}
+
+VariantParams params(const std::string& variant, const std::string& kernel) {
+  VariantParams p;
+  if (find_variant(variant).uses_theta) p.theta = 0.025f;
+  if (!kernel.empty()) p.options["kernel"] = kernel;
+  return p;
+}
+
+void BM_Trace(benchmark::State& state, std::string variant, std::string kernel) {
+  const ModelScene& s = model_scene();
+  std::unique_ptr<Variant> v = find_variant(variant).make();
+  v->build(s.curves, params(variant, kernel));
+  std::vector<Hit> hits(s.rays.size());
+  for (auto _ : state) v->trace(s.rays, hits);
+  state.SetItemsProcessed(int64_t(state.iterations() * s.rays.size()));
+  state.counters["MRPS"] = benchmark::Counter(double(state.iterations() * s.rays.size()) * 1e-6, benchmark::Counter::kIsRate);
+}
+
+void BM_Build(benchmark::State& state, std::string variant) {
+  const ModelScene& s = model_scene();
+  uint64_t prims = 0;
+  for (auto _ : state) {
+    std::unique_ptr<Variant> v = find_variant(variant).make();
+    v->build(s.curves, params(variant, ""));
+    prims = v->report().primitives;
+  }
+  state.SetItemsProcessed(int64_t(state.iterations() * prims));
+}
+
+int register_model_benchmarks() {
+  for (const char* v : {"aabb-b", "woop-b", "aabb-bt", "woop-bt", "quant-bt", "embree"}) {
+    bool ours = std::string(v) != "embree";
+    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "")
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    if (ours)
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar")
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("build/") + v).c_str(), BM_Build, v)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+  return 0;
+}
+const int registered = register_model_benchmarks();
+
+}  // namespace
+}  // namespace hb
+
+BENCHMARK_MAIN();
