@@ -224,7 +224,19 @@ class EmbreeVariant final : public Variant {
     device_ = nullptr;
   }
 
+  /// Embree asserts (and is undefined without assertions) on rays outside
+  /// its domain: coordinates beyond ±1.844e18 or not finite, tnear < 0. Those,
+  /// and the rays our traversal refuses (zero direction, tnear > tfar or NaN),
+  /// are misses, as in every variant of ours.
+  static bool accepts(const Ray& r) {
+    constexpr float kLarge = 1.844e18f;  // Embree's FLT_LARGE
+    auto ok = [](Vec3f v) { return std::abs(v.x) <= kLarge && std::abs(v.y) <= kLarge && std::abs(v.z) <= kLarge; };
+    return ok(r.org) && ok(r.dir) && (r.dir.x != 0 || r.dir.y != 0 || r.dir.z != 0) && r.tnear >= 0.0f &&
+           r.tnear <= r.tfar;
+  }
+
   Hit intersect(RTCIntersectContext& ctx, const Ray& ray) const {
+    if (!accepts(ray)) return Hit{};
     RTCRayHit rh;
     rh.ray.org_x = ray.org.x; rh.ray.org_y = ray.org.y; rh.ray.org_z = ray.org.z;
     rh.ray.dir_x = ray.dir.x; rh.ray.dir_y = ray.dir.y; rh.ray.dir_z = ray.dir.z;
@@ -248,8 +260,11 @@ class EmbreeVariant final : public Variant {
     alignas(32) int valid[8];
     alignas(32) RTCRayHit8 rh;
     for (size_t k = 0; k < 8; ++k) {
-      const Ray& ray = rays[first + std::min(k, n - 1)];
-      valid[k] = k < n ? -1 : 0;
+      // Inactive lanes (past n, or rays Embree does not accept) carry a benign ray.
+      static const Ray kBenign{{0, 0, 0}, {0, 0, 1}, 0.0f, 0.0f};
+      const Ray& given = rays[first + std::min(k, n - 1)];
+      valid[k] = k < n && accepts(given) ? -1 : 0;
+      const Ray& ray = valid[k] ? given : kBenign;
       rh.ray.org_x[k] = ray.org.x; rh.ray.org_y[k] = ray.org.y; rh.ray.org_z[k] = ray.org.z;
       rh.ray.dir_x[k] = ray.dir.x; rh.ray.dir_y[k] = ray.dir.y; rh.ray.dir_z[k] = ray.dir.z;
       rh.ray.tnear[k] = ray.tnear;

@@ -1,0 +1,118 @@
+// Awkward rays, in the manner of Embree's verify tests: degenerate rays
+// (NaN, infinite or zero directions, NaN origins, tnear > tfar) hit nothing
+// in every variant, and rays that start inside a fibre or graze its
+// silhouette give brute force's hits exactly in every variant of ours, a
+// failure threshold of zero rays. Embree, which intersects its own ribbons, is
+// held to a stated agreement rate on the grazing rays instead.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/hair/generate.h"
+#include "core/intersect/brute_force.h"
+#include "core/math/random.h"
+#include "harness/agreement.h"
+#include "tests/test_util.h"
+#include "variants/registry.h"
+
+namespace hb {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct RayCase {
+  const char* name;
+  std::vector<Ray> rays;
+};
+
+std::shared_ptr<const std::vector<Curve>> model() {
+  static auto curves =
+      std::make_shared<const std::vector<Curve>>(catmull_rom_curves(generate_hair(HairStyle::curly, 120, 11)));
+  return curves;
+}
+
+std::vector<RayCase> awkward_rays() {
+  const std::vector<Curve>& curves = *model();
+  Rng rng(5, 3);
+  auto random_dir = [&] {
+    Vec3f d{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    return length(d) > 1e-3f ? d : Vec3f{0, 0, 1};
+  };
+  std::vector<RayCase> cases;
+  // Degenerate: must miss.
+  Vec3f o = eval(curves[0], 0.5f).xyz() + Vec3f{0, 0, 5};
+  cases.push_back({"degenerate",
+                   {Ray{o, {kNaN, 0, -1}}, Ray{o, {0, 0, 0}}, Ray{o, {kInf, 0, -1}}, Ray{{kNaN, 0, 0}, {0, 0, -1}},
+                    Ray{{kInf, 0, 0}, {0, 0, -1}}, Ray{o, {0, 0, -1}, 10.0f, 1.0f}, Ray{o, {0, 0, -1}, kNaN, kInf},
+                    Ray{o, {0, 0, -1}, 0.0f, kNaN}}});
+  // Origins on fibres' centre lines (inside the fibre), any direction, tnear 0.
+  RayCase inside{"inside a fibre", {}};
+  for (int i = 0; i < 3000; ++i) {
+    const Curve& c = curves[rng.below(uint32_t(curves.size()))];
+    inside.rays.push_back(Ray{eval(c, rng.uniform()).xyz(), random_dir()});
+  }
+  cases.push_back(inside);
+  // Grazing: aimed at a centre-line point, offset across the ray by the
+  // radius times 1 ± 1e-3, so the ray passes just inside or just outside the
+  // silhouette.
+  RayCase grazing{"grazing", {}};
+  for (int i = 0; i < 3000; ++i) {
+    const Curve& c = curves[rng.below(uint32_t(curves.size()))];
+    float u = rng.uniform();
+    Vec4f p = eval(c, u);
+    Vec3f d = normalize(random_dir());
+    Vec3f side = normalize(cross(d, normalize(eval_derivative(c, u).xyz())));
+    if (!is_finite(side)) continue;
+    float r = p.w * (1.0f + (i % 2 ? 1e-3f : -1e-3f));
+    Vec3f target = p.xyz() + side * r;
+    grazing.rays.push_back(Ray{target - d * 3.0f, d});
+  }
+  cases.push_back(grazing);
+  return cases;
+}
+
+TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
+  auto curves = model();
+  std::vector<RayCase> cases = awkward_rays();
+  for (const RayCase& rc : cases) {
+    std::vector<Hit> truth(rc.rays.size());
+    brute_force_trace(*curves, rc.rays, truth, 3);
+    if (std::string(rc.name) == "degenerate")
+      for (const Hit& h : truth) EXPECT_FALSE(h.valid()) << "brute force hit with a degenerate ray";
+    size_t hits = 0;
+    for (const Hit& h : truth) hits += h.valid();
+    if (std::string(rc.name) != "degenerate") EXPECT_GT(hits, rc.rays.size() / 10) << rc.name << ": too few hits to mean anything";
+    std::vector<std::pair<const VariantInfo*, bool>> runs;  // (variant, Embree's 8-ray packets)
+    for (const VariantInfo& info : variant_registry()) {
+      runs.push_back({&info, false});
+      if (!info.exact) runs.push_back({&info, true});
+    }
+    for (const auto& [info_ptr, packets] : runs) {
+      const VariantInfo& info = *info_ptr;
+      VariantParams p;
+      if (info.uses_theta) p.theta = 0.025f;
+      if (packets) p.options["packets"] = true;
+      std::unique_ptr<Variant> v = info.make();
+      v->build(curves, p);
+      std::vector<Hit> got(rc.rays.size());
+      v->trace(rc.rays, got);
+      if (std::string(rc.name) == "degenerate") {
+        for (size_t i = 0; i < got.size(); ++i) EXPECT_FALSE(got[i].valid()) << info.name << " hit degenerate ray " << i;
+        continue;
+      }
+      if (info.exact) {
+        EXPECT_TRUE(test::same_hits(rc.rays, truth, got, 0.0f)) << info.name << " on " << rc.name << " rays";
+      } else if (std::string(rc.name) == "grazing") {
+        // Embree's ribbons face the ray, ours are round: at the silhouette
+        // they may differ. Threshold: hit/miss agrees on 90% of grazing rays.
+        Agreement a = compare_hits(truth, got);
+        EXPECT_GE(a.hit_miss_rate(), 0.9) << info.name << " on grazing rays";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hb
