@@ -116,3 +116,53 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
 
 }  // namespace
 }  // namespace hb
+
+namespace hb {
+namespace {
+
+// Degenerate but valid geometry is treated one way in every variant: a
+// zero-length curve (all control points equal: a strand's repeated points) is
+// a ball of its radius, since every piece's closest point is that point; a
+// curve of radius 0 is never hit. Every variant of ours gives brute force's
+// hits on hair mixed with both.
+TEST(DegenerateGeometry, ZeroLengthAndZeroRadiusCurvesEverywhereAlike) {
+  std::vector<Curve> curves = test::random_hair(400, 21);
+  Rng rng(9, 2);
+  for (int i = 0; i < 200; ++i) {
+    Vec3f p{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)};
+    Vec4f c{p, 0.05f};
+    curves.push_back(Curve{{c, c, c, c}});  // zero length
+    Curve z = curves[size_t(i)];
+    for (Vec4f& q : z.cp) q.w = 0.0f;  // zero radius
+    curves.push_back(z);
+  }
+  auto shared = std::make_shared<const std::vector<Curve>>(curves);
+  std::vector<Ray> rays = test::random_rays(4000, 23);
+  // Rays aimed straight at the balls.
+  for (size_t i = 400; i < curves.size(); i += 2) {
+    Vec3f target = curves[i].cp[0].xyz();
+    rays.push_back(Ray{target + Vec3f{0.01f, 0.02f, 6}, {0, 0, -1}});
+  }
+  std::vector<Hit> truth(rays.size());
+  brute_force_trace(*shared, rays, truth, 3);
+  size_t balls = 0, zero_radius = 0;
+  for (const Hit& h : truth) {
+    if (!h.valid() || h.curve < 400) continue;
+    ++((h.curve - 400) % 2 == 0 ? balls : zero_radius);  // curves 400, 402, … are the balls
+  }
+  EXPECT_GT(balls, 150u) << "the zero-length curves must be hit, as balls";
+  EXPECT_EQ(zero_radius, 0u) << "a curve of radius 0 must never be hit";
+  for (const VariantInfo& info : variant_registry()) {
+    if (!info.exact) continue;
+    VariantParams p;
+    if (info.uses_theta) p.theta = 0.02f;
+    std::unique_ptr<Variant> v = info.make();
+    v->build(shared, p);
+    std::vector<Hit> got(rays.size());
+    v->trace(rays, got);
+    EXPECT_TRUE(test::same_hits(rays, truth, got, 0.0f)) << info.name;
+  }
+}
+
+}  // namespace
+}  // namespace hb
