@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 
@@ -102,7 +103,7 @@ uint64_t render_heatmap(const Variant& v, const std::vector<Curve>& curves, cons
   std::vector<Ray> rays = coherent_rays(camera_of(curves, rc), rc.width, rc.height);
   std::vector<uint64_t> cost(rays.size());
   std::vector<Hit> hits(rays.size());
-  bool counted = true;
+  std::atomic<bool> counted{true};
   tbb::parallel_for(size_t(0), rays.size(), [&](size_t i) {
     auto c = v.trace_counted(std::span<const Ray>(&rays[i], 1), std::span<Hit>(&hits[i], 1));
     if (!c) {

@@ -12,14 +12,12 @@
 
 namespace hb {
 
-namespace {
 double median(std::vector<double> v) {
-  if (v.empty()) return 0;
+  if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
   size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-}  // namespace
 
 void with_threads(unsigned threads, const std::function<void()>& f) {
   unsigned n = threads ? threads : unsigned(tbb::info::default_concurrency());
@@ -90,10 +88,8 @@ nlohmann::json stats_json(const std::string& variant, const VariantParams& p, co
     j["extra"] = b->extra;
   }
   if (r.counters) {
-    const TraversalCounters& c = *r.counters;
-    j["counters"] = {{"visits_aabb", c.visits_aabb}, {"visits_quant", c.visits_quant},
-                     {"visits_obb", c.visits_obb},   {"visits_leaf", c.visits_leaf},
-                     {"segment_tests", c.segment_tests}, {"piece_tests", c.piece_tests}};
+    j["counters"] = json::object();
+    r.counters->for_each([&](const char* name, uint64_t v) { j["counters"][name] = v; });
   } else {
     j["counters"] = nullptr;
   }

@@ -1,5 +1,5 @@
 // Build one variant and trace one ray set: the step the trace command, the
-// demo and (later) the sweep loop share.
+// demo and the sweep loop share.
 #pragma once
 
 #include <functional>
@@ -17,6 +17,9 @@ namespace hb {
 
 /// Runs f with at most `threads` TBB workers (0 = all cores).
 void with_threads(unsigned threads, const std::function<void()>& f);
+
+/// The median (mean of the middle two for an even count); NaN for none.
+double median(std::vector<double> v);
 
 /// Name of the pseudo-variant that traces every curve for every ray.
 inline constexpr const char* kBruteForce = "brute-force";

@@ -28,6 +28,12 @@ struct TraversalCounters {
     visits_leaf += o.visits_leaf; segment_tests += o.segment_tests; piece_tests += o.piece_tests;
     return *this;
   }
+  /// Calls f(name, value) for each counter: the names of `trace --stats` and results.csv.
+  template <class F>
+  void for_each(F&& f) const {
+    f("visits_aabb", visits_aabb); f("visits_quant", visits_quant); f("visits_obb", visits_obb);
+    f("visits_leaf", visits_leaf); f("segment_tests", segment_tests); f("piece_tests", piece_tests);
+  }
 };
 
 namespace detail {

@@ -37,13 +37,15 @@ std::string cpuinfo(const std::string& key) {
     if (line.rfind(key, 0) != 0) continue;
     size_t colon = line.find(':');
     if (colon == std::string::npos) continue;
-    std::string v = line.substr(colon + 1);
-    return v.empty() ? v : v.substr(v.find_first_not_of(' ') == std::string::npos ? 0 : v.find_first_not_of(' '));
+    size_t start = line.find_first_not_of(' ', colon + 1);
+    return start == std::string::npos ? std::string() : line.substr(start);
   }
   return {};
 }
 
-nlohmann::json git_info() {
+}  // namespace
+
+nlohmann::json git_provenance() {
   std::string dir = HB_SOURCE_DIR;
   std::string commit = run("git -C '" + dir + "' rev-parse HEAD");
   if (commit.empty()) return {{"commit", nullptr}, {"dirty", nullptr}, {"source_dir", dir}};
@@ -51,6 +53,8 @@ nlohmann::json git_info() {
   return {{"commit", commit}, {"dirty", !status.empty()}, {"source_dir", dir},
           {"describe", run("git -C '" + dir + "' log -1 --format=%s")}};
 }
+
+namespace {
 
 #ifdef __clang__
 constexpr const char* kCompiler = "clang " __VERSION__;
@@ -79,7 +83,7 @@ nlohmann::json provenance() {
   utsname u{};
   ::uname(&u);
   return {
-      {"git", git_info()},
+      {"git", git_provenance()},
       {"host", host_name()},
       {"cpu", {{"model", cpuinfo("model name")},
                {"flags", cpuinfo("flags")},

@@ -12,6 +12,10 @@ namespace hb {
 /// Everything about this machine and build that does not change during a run.
 nlohmann::json provenance();
 
+/// The source tree's git commit, whether it is dirty, and the commit's subject
+/// (provenance()'s "git"), without the rest of provenance().
+nlohmann::json git_provenance();
+
 /// This machine's host name (the `host` column).
 std::string host_name();
 

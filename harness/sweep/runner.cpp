@@ -128,10 +128,11 @@ class Runner {
     prepare_folder();
     std::set<std::string> done;
     for (const ResultRow& r : results_.rows()) done.insert(build_key(r));
+    const std::vector<SweepJob> mine = shard_of(plan_sweep(c_), o_.shard, o_.shards);
     std::vector<SweepJob> todo;
-    for (const SweepJob& j : shard_of(plan_sweep(c_), o_.shard, o_.shards))
+    for (const SweepJob& j : mine)
       if (!done.count(j.key(c_))) todo.push_back(j);
-    size_t total_builds = shard_of(plan_sweep(c_), o_.shard, o_.shards).size();
+    const size_t total_builds = mine.size();
     if (todo.size() < total_builds)
       std::fprintf(stderr, "sweep %s: resuming, %zu of %zu builds already in %s\n", c_.name.c_str(),
                    total_builds - todo.size(), total_builds, results_.path().c_str());
@@ -162,6 +163,7 @@ class Runner {
   void prepare_folder() {
     fs::path dir(o_.out_dir), meta = dir / "meta.json";
     json shard = {{"k", o_.shard}, {"n", o_.shards}};
+    json git;  // of this run
     if (fs::exists(dir)) {
       if (!o_.resume)
         throw Error(o_.out_dir + ": already exists; pass --resume to complete that sweep, or choose another --out");
@@ -179,6 +181,7 @@ class Runner {
         throw Error(o_.out_dir + ": --resume as shard " + shard.dump() + ", but the folder is shard " +
                     meta_.value("shard", json()).dump());
       if (fs::exists(results_.path())) results_.load();
+      git = git_provenance();
     } else {
       fs::create_directories(dir);
       meta_ = provenance();
@@ -189,8 +192,9 @@ class Runner {
       meta_["end"] = nullptr;
       meta_["runs"] = json::array();
       write_results(results_.path(), {});
+      git = meta_["git"];
     }
-    meta_["runs"].push_back({{"start", iso_time_now()}, {"end", nullptr}, {"host", host_name()}, {"git", provenance()["git"]}});
+    meta_["runs"].push_back({{"start", iso_time_now()}, {"end", nullptr}, {"host", host_name()}, {"git", git}});
     write_meta();
   }
   void write_meta() { write_file_atomically((fs::path(o_.out_dir) / "meta.json").string(), meta_.dump(2) + "\n"); }
@@ -232,7 +236,7 @@ class Runner {
       std::rotate(jobs.begin(), it, it + 1);
     } else {
       progress_->note(mc.name + ": building the reference " + ref.label(c_) + " for its hits");
-      std::unique_ptr<Variant> v = build(ref, run);
+      std::unique_ptr<Variant> v = build(ref, run).variant;
       with_threads(build_threads_, [&] {
         for (const RaySet& s : run.sets) {
           std::vector<Hit>& hits = run.reference[s.kind];
@@ -256,26 +260,35 @@ class Runner {
     throw std::logic_error("reference variant not in config");
   }
 
-  std::unique_ptr<Variant> build(const SweepJob& j, const ModelRun& run) const {
+  /// A built variant and the peak resident memory its build added to the
+  /// process (bytes): the kernel's high-water mark, reset before the build,
+  /// minus the resident size before it; 0 where /proc cannot reset it.
+  struct Built {
+    std::unique_ptr<Variant> variant;
+    uint64_t peak_bytes = 0;
+  };
+
+  Built build(const SweepJob& j, const ModelRun& run) const {
     const VariantConfig& vc = c_.variants[j.variant];
-    std::unique_ptr<Variant> v = find_variant(vc.name).make();
+    Built out{find_variant(vc.name).make()};
     try {
       reset_peak_rss();
       uint64_t before = rss_bytes("VmRSS:");
-      with_threads(build_threads_, [&] { v->build(run.curves, params_of(c_, vc, j.theta)); });
+      with_threads(build_threads_, [&] { out.variant->build(run.curves, params_of(c_, vc, j.theta)); });
       uint64_t peak = rss_bytes("VmHWM:");
-      build_peak_ = peak > before ? peak - before : 0;
+      out.peak_bytes = peak > before ? peak - before : 0;
     } catch (const Error& e) {
       throw Error(c_.source + ": variants[" + std::to_string(j.variant) + "] (" + vc.label + ") on " +
                   c_.models[j.model].name + ": " + e.what());
     }
-    return v;
+    return out;
   }
 
   std::vector<ResultRow> run_job(const SweepJob& j, ModelRun& run) {
     const ModelConfig& mc = c_.models[j.model];
     const VariantConfig& vc = c_.variants[j.variant];
-    std::unique_ptr<Variant> v = build(j, run);
+    Built built = build(j, run);
+    const std::unique_ptr<Variant>& v = built.variant;
     const BuildReport& b = v->report();
     bool is_reference = j.key(c_) == reference_job(j.model).key(c_);
 
@@ -291,7 +304,7 @@ class Runner {
     base.set("prim_gen_s", b.prim_gen_seconds);
     base.set("compress_s", b.compress_seconds);
     base.set("build_threads", uint64_t(build_threads_));
-    if (build_peak_) base.set("build_peak_mem", build_peak_);
+    if (built.peak_bytes) base.set("build_peak_mem", built.peak_bytes);
     const MemoryBytes& mem = b.memory;
     base.set("mem_aabb", mem.aabb);
     base.set("mem_quant", mem.quant);
@@ -332,15 +345,7 @@ class Runner {
           row.set("rep", uint64_t(rep));
           row.set("seconds", r.seconds[rep]);
           row.set("mrps", r.seconds[rep] > 0 ? double(s.rays.size()) / r.seconds[rep] * 1e-6 : 0.0);
-          if (r.counters) {
-            const TraversalCounters& k = *r.counters;
-            row.set("visits_aabb", k.visits_aabb);
-            row.set("visits_quant", k.visits_quant);
-            row.set("visits_obb", k.visits_obb);
-            row.set("visits_leaf", k.visits_leaf);
-            row.set("segment_tests", k.segment_tests);
-            row.set("piece_tests", k.piece_tests);
-          }
+          if (r.counters) r.counters->for_each([&](const char* name, uint64_t v) { row.set(name, v); });
           row.set("hits", r.hit_count());
           row.set("hit_rate", s.rays.empty() ? 0.0 : double(r.hit_count()) / double(s.rays.size()));
           row.set("agree_rate", a.hit_miss_rate());
@@ -372,16 +377,11 @@ class Runner {
       for (const ResultRow& r : rows)
         if (r.get("ray_kind") == kind && std::stoul(r.get("threads")) == build_threads_) mrps.push_back(std::stod(r.get("mrps")));
       if (mrps.empty()) continue;
-      std::sort(mrps.begin(), mrps.end());
-      s += std::string(", ") + (kind[0] == 'c' ? "coh " : "incoh ") + fixed(mrps[mrps.size() / 2], 2) + " MRPS";
+      s += std::string(", ") + (kind[0] == 'c' ? "coh " : "incoh ") + fixed(median(mrps), 2) + " MRPS";
     }
     return s;
   }
 
-  /// Peak resident memory the last build added to the process (bytes): the
-  /// kernel's high-water mark, reset before the build, minus the resident size
-  /// before it. 0 where /proc cannot reset it.
-  mutable uint64_t build_peak_ = 0;
   const SweepConfig& c_;
   const SweepOptions& o_;
   ResultsFile results_;
@@ -400,13 +400,6 @@ uint64_t rss_bytes(const std::string& field) {
 
 /// Resets the kernel's peak-RSS mark of this process (Linux: clear_refs 5).
 void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 
@@ -442,7 +435,7 @@ std::string summary_table(const std::vector<ResultRow>& rows) {
   for (const Build& b : builds) {
     const Build* ref = find(b.model, "woop-b");
     auto ratio = [&](double v, double r) { return ref && r > 0 && std::isfinite(v) ? fixed(v / r, 2) : std::string(); };
-    auto mrps = [&](const Build& x, const char* k) { return x.mrps.count(k) ? median_of(x.mrps.at(k)) : std::nan(""); };
+    auto mrps = [&](const Build& x, const char* k) { return x.mrps.count(k) ? median(x.mrps.at(k)) : std::nan(""); };
     out << "| " << b.model << " | " << b.variant << " | " << b.theta << " | " << b.segments << " | "
         << fixed(b.mem * 1e-6, 2) << " | " << ratio(b.mem, ref ? ref->mem : 0);
     for (const char* k : {"coherent", "incoherent"}) {
