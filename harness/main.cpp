@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "harness/cli.h"
+#include "harness/memory.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -11,6 +12,15 @@ int main(int argc, char** argv) {
       "(AABB, Woop, Quant over curves B and curvature-adaptive segments Bθ) and Intel Embree.\n"
       "Run `hairbench SUBCOMMAND --help` for each subcommand's options."};
   app.require_subcommand(1);
+  app.fallthrough();
+  // The limit applies from the start (auto) and again as soon as --mem-limit
+  // is parsed, before any subcommand runs.
+  std::string mem_limit = "auto";
+  app.add_option("--mem-limit", mem_limit,
+                 "largest memory the process may take: auto (95 % of MemAvailable at start), off, or a size "
+                 "such as 8G; past it the command stops with an out-of-memory message (exit 3)")
+      ->capture_default_str()
+      ->each([](const std::string& spec) { hb::set_memory_limit(hb::parse_memory_limit(spec)); });
   hb::cli::add_generate(app);
   hb::cli::add_info(app);
   hb::cli::add_export_curves(app);
@@ -23,14 +33,18 @@ int main(int argc, char** argv) {
   hb::cli::add_merge(app);
   hb::cli::add_render(app);
   try {
+    hb::set_memory_limit(hb::parse_memory_limit(mem_limit));
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const hb::OutOfMemory& e) {
+    std::cerr << "hairbench: error: " << e.what() << "\n";
+    return 3;
   } catch (const hb::Error& e) {
     std::cerr << "hairbench: error: " << e.what() << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
-    std::cerr << "hairbench: error: out of memory\n";
+    std::cerr << "hairbench: error: " << hb::out_of_memory_message("") << "\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "hairbench: error: " << e.what() << "\n";

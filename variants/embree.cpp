@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <new>
 #include <sstream>
 
 #include "core/error.h"
@@ -124,7 +125,9 @@ class EmbreeVariant final : public Variant {
     std::string log = capture_stdout([&] { rtcCommitScene(scene_); });
     report_.build_seconds = seconds_since(t1);
     parse_statistics(log);
-    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string());
+    RTCError err = rtcGetDeviceError(device_);
+    if (err == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();  // the caller names what ran out
+    if (err != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string());
 
     report_.primitives = n;
     report_.memory.bvh_unsplit = uint64_t(std::max<int64_t>(0, bytes_.load()));

@@ -1,7 +1,8 @@
 // Single-ray closest-hit traversal of every layout (Section 3.4): nearest
 // child first, dispatch on the child reference's type, the stack carrying the
-// decoded box a quantized node needs as its frame; leaves run the reference
-// line-piece test with 2^(L−s) pieces per segment. Counting is a template
+// decoded box a quantized node needs as its frame; leaves cull segments whose
+// control-point hull misses the ray (segment_cull.h) and run the reference
+// line-piece test with 2^(L−s) pieces per segment on the rest. Counting is a template
 // flag of the same code, so the timed traversal pays nothing for it.
 #pragma once
 
@@ -12,6 +13,7 @@
 #include "core/bvh/bvh.h"
 #include "core/bvh/node_tests.h"
 #include "core/intersect/line_pieces_simd.h"
+#include "core/intersect/segment_cull.h"
 
 namespace hb {
 
@@ -38,20 +40,30 @@ struct TraversalCounters {
 
 namespace detail {
 
+/// A node still to visit: its reference and the distance at which the ray
+/// enters its box.
 struct StackEntry {
   NodeRef ref;
-  float entry;  ///< distance at which the ray enters the child's box
-  Box3f box;    ///< the child's axis-aligned box (a quantized node's frame)
+  float entry;
 };
 
-/// Uninitialised storage for n stack entries: a per-ray stack of constructed
-/// entries would write all of them (their members have initialisers) on every
-/// ray, which cost 40% of traversal time in perf.
-template <int N>
-struct RawStack {
-  alignas(StackEntry) unsigned char bytes[sizeof(StackEntry) * N];
-  void put(int i, const StackEntry& e) { std::construct_at(reinterpret_cast<StackEntry*>(bytes) + i, e); }
-  const StackEntry& operator[](int i) const { return *std::launder(reinterpret_cast<const StackEntry*>(bytes) + i); }
+/// Uninitialised storage for n values: a per-ray stack of constructed entries
+/// would write all of them on every ray, which cost 40% of traversal time in
+/// perf.
+template <class T, int N>
+struct RawArray {
+  alignas(T) unsigned char bytes[sizeof(T) * N];
+  void put(int i, const T& e) { std::construct_at(reinterpret_cast<T*>(bytes) + i, e); }
+  const T& operator[](int i) const { return *std::launder(reinterpret_cast<const T*>(bytes) + i); }
+};
+
+/// The children of one node that the ray enters: reference, entry distance
+/// and, for quantized children only, their box (the frame they decode in).
+struct Found {
+  int n = 0;
+  NodeRef ref[4];
+  float entry[4];
+  Box3f box[4];
 };
 
 }  // namespace detail
@@ -61,66 +73,76 @@ inline constexpr int kTraversalStackSize = 256;
 /// Closest hit of one ray. `hit` comes in as the best so far (usually none).
 /// Simd selects the SSE node tests and the AVX piece test, which give the
 /// scalar reference's hits bit for bit (tests/variants checks it).
+///
+/// The loop descends into the nearest child directly and pushes the others
+/// far to near. A stack entry is 16 bytes; the box a quantized node needs as
+/// its frame goes to a parallel array, written only for quantized children.
 template <bool Count, bool Simd = true>
 void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   using detail::StackEntry;
   if (bvh.root.is_empty() || !r.valid()) return;
   const Curve* curves = bvh.curves->data();
-  detail::RawStack<kTraversalStackSize> stack;
+  detail::RawArray<StackEntry, kTraversalStackSize> stack;
+  detail::RawArray<Box3f, kTraversalStackSize> frames;
   int sp = 0;
-  stack.put(sp++, {bvh.root, r.ray.tnear, bvh.root_box});
-
-  // Children that passed the box test, sorted near to far before pushing.
-  detail::RawStack<4> found_storage;
-  StackEntry* found = reinterpret_cast<StackEntry*>(found_storage.bytes);
-  while (sp > 0) {
-    const StackEntry cur = stack[--sp];
+  NodeRef ref = bvh.root;
+  Box3f frame = bvh.root_box;  // valid while ref is a quantized node
+  detail::Found f;
+  for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
-    if (cur.entry > tfar) continue;  // a closer hit was found meanwhile
-    int nfound = 0;
-    switch (cur.ref.type()) {
+    f.n = 0;
+    switch (ref.type()) {
       case NodeType::aabb: {
         if constexpr (Count) ++counters.visits_aabb;
-        const AABBNode4& n = bvh.aabb_nodes[cur.ref.index()];
+        const AABBNode4& n = bvh.aabb_nodes[ref.index()];
         ChildHits h = Simd ? intersect_children_simd(n, r, tfar) : intersect_children_scalar(n, r, tfar);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
-          std::construct_at(found + nfound++, StackEntry{n.child[i], h.entry[i], n.box(i)});
+          f.ref[f.n] = n.child[i];
+          f.entry[f.n] = h.entry[i];
+          if (n.child[i].type() == NodeType::quant) f.box[f.n] = n.box(i);
+          ++f.n;
         }
         break;
       }
       case NodeType::quant: {
         if constexpr (Count) ++counters.visits_quant;
-        const QuantNode4& n = bvh.quant_nodes[cur.ref.index()];
+        const QuantNode4& n = bvh.quant_nodes[ref.index()];
         Box3f boxes[4];
-        ChildHits h = Simd ? intersect_children_simd(n, cur.box, r, tfar, boxes)
-                           : intersect_children_scalar(n, cur.box, r, tfar, boxes);
+        ChildHits h = Simd ? intersect_children_simd(n, frame, r, tfar, boxes)
+                           : intersect_children_scalar(n, frame, r, tfar, boxes);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
-          std::construct_at(found + nfound++, StackEntry{n.child[i], h.entry[i], boxes[i]});
+          f.ref[f.n] = n.child[i];
+          f.entry[f.n] = h.entry[i];
+          f.box[f.n] = boxes[i];
+          ++f.n;
         }
         break;
       }
       case NodeType::obb: {
         if constexpr (Count) ++counters.visits_obb;
-        const OBBNode4& n = bvh.obb_nodes[cur.ref.index()];
+        const OBBNode4& n = bvh.obb_nodes[ref.index()];
         ChildHits h = Simd ? intersect_children_simd(n, r, tfar) : intersect_children_scalar(n, r, tfar);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
-          std::construct_at(found + nfound++, StackEntry{n.child[i], h.entry[i], Box3f{}});
+          f.ref[f.n] = n.child[i];
+          f.entry[f.n] = h.entry[i];
+          ++f.n;
         }
         break;
       }
       case NodeType::leaf: {
         if constexpr (Count) {
           ++counters.visits_leaf;
-          counters.segment_tests += cur.ref.leaf_count();
+          counters.segment_tests += ref.leaf_count();
         }
-        const SegmentRef* refs = bvh.leaf_refs.data() + cur.ref.leaf_first();
-        for (unsigned k = 0; k < cur.ref.leaf_count(); ++k) {
-          const Curve& c = curves[refs[k].curve()];
-          unsigned pieces = Simd ? intersect_segment_simd(r, c, refs[k], bvh.levels, hit)
-                                 : intersect_segment(r, c, refs[k], bvh.levels, hit);
+        const SegmentRef* refs = bvh.leaf_refs.data() + ref.leaf_first();
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) {
+          const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
+          if (!segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) continue;
+          unsigned pieces = Simd ? intersect_segment_simd(r, rc, refs[k], bvh.levels, hit)
+                                 : intersect_segment(r, rc, refs[k], bvh.levels, hit);
           if constexpr (Count) counters.piece_tests += pieces;
         }
         break;
@@ -128,10 +150,28 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
       case NodeType::empty:
         break;
     }
-    // Insertion sort by entry distance, then push far to near.
-    for (int i = 1; i < nfound; ++i)
-      for (int j = i; j > 0 && found[j].entry < found[j - 1].entry; --j) std::swap(found[j], found[j - 1]);
-    for (int i = nfound - 1; i >= 0; --i) stack.put(sp++, found[i]);
+    if (f.n > 0) {
+      // Nearest child next; the others pushed far to near.
+      int order[4] = {0, 1, 2, 3};
+      for (int i = 1; i < f.n; ++i)
+        for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
+      for (int i = f.n - 1; i > 0; --i) {
+        const int c = order[i];
+        if (f.ref[c].type() == NodeType::quant) frames.put(sp, f.box[c]);
+        stack.put(sp++, {f.ref[c], f.entry[c]});
+      }
+      ref = f.ref[order[0]];
+      if (ref.type() == NodeType::quant) frame = f.box[order[0]];
+      continue;
+    }
+    // Pop the next node the ray can still reach before its closest hit.
+    for (;;) {
+      if (sp == 0) return;
+      const StackEntry& e = stack[--sp];
+      if (e.entry <= std::min(r.ray.tfar, hit.t)) break;
+    }
+    ref = stack[sp].ref;
+    if (ref.type() == NodeType::quant) frame = frames[sp];
   }
 }
 

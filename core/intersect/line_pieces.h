@@ -17,6 +17,10 @@
 #include "core/curve/segment.h"
 #include "core/ray/ray.h"
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace hb {
 
 /// The largest L supported by the weight tables (2^L pieces per curve).
@@ -43,7 +47,8 @@ struct RayCurve {
   }
 };
 
-inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
+/// The scalar reference of to_ray_space.
+inline RayCurve to_ray_space_scalar(const RayPrecomp& r, const Curve& c) {
   RayCurve rc;
   for (int i = 0; i < 4; ++i) {
     Vec3f q = r.space.to_local(c.cp[i].xyz() - r.ray.org);
@@ -53,6 +58,32 @@ inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
     rc.w[i] = c.cp[i].w;
   }
   return rc;
+}
+
+/// The four control points at once (SSE, lanes = control points): the very
+/// operations of to_ray_space_scalar in the same order, so the same bits
+/// (tests/core/line_pieces_test.cpp checks it).
+inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
+#if defined(__SSE2__)
+  __m128 px = _mm_loadu_ps(&c.cp[0].x), py = _mm_loadu_ps(&c.cp[1].x);
+  __m128 pz = _mm_loadu_ps(&c.cp[2].x), pw = _mm_loadu_ps(&c.cp[3].x);
+  _MM_TRANSPOSE4_PS(px, py, pz, pw);  // now x, y, z and w of the four points
+  const __m128 qx = _mm_sub_ps(px, _mm_set1_ps(r.ray.org.x));
+  const __m128 qy = _mm_sub_ps(py, _mm_set1_ps(r.ray.org.y));
+  const __m128 qz = _mm_sub_ps(pz, _mm_set1_ps(r.ray.org.z));
+  auto dot = [&](Vec3f v) {  // v.x·q.x + v.y·q.y + v.z·q.z, left to right as hb::dot
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(v.x), qx), _mm_mul_ps(_mm_set1_ps(v.y), qy)),
+                      _mm_mul_ps(_mm_set1_ps(v.z), qz));
+  };
+  RayCurve rc;
+  _mm_store_ps(rc.x, dot(r.space.vx));
+  _mm_store_ps(rc.y, dot(r.space.vy));
+  _mm_store_ps(rc.z, dot(r.space.vz));
+  _mm_store_ps(rc.w, pw);
+  return rc;
+#else
+  return to_ray_space_scalar(r, c);
+#endif
 }
 
 /// One thick line piece from a to b (ray space). On a hit closer than `hit`
@@ -81,7 +112,8 @@ inline bool intersect_piece(const RayPrecomp& r, Vec4f a, Vec4f b, uint32_t curv
 /// Tests the pieces of segment `seg` of `c`: 2^(L − s) pieces for a segment
 /// of level s. Returns the number of pieces tested (for the counters). The
 /// scalar reference; traversal uses intersect_segment_simd where available.
-inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L,
+/// `rc` is the segment's curve in ray space (to_ray_space).
+inline unsigned intersect_segment(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, unsigned L,
                                   Hit& hit) {
   const unsigned s = seg.level();
   const unsigned count = 1u << (L - s);
@@ -89,7 +121,6 @@ inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRe
   const auto& w = kPieceWeights.w[L];
   const float du = 1.0f / float(1u << L);
   const uint32_t curve = uint32_t(seg.curve());
-  const RayCurve rc = to_ray_space(r, c);
   Vec4f a = rc.eval(w[first]);
   for (unsigned k = 0; k < count; ++k) {
     Vec4f b = rc.eval(w[first + k + 1]);
@@ -97,6 +128,11 @@ inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRe
     a = b;
   }
   return count;
+}
+
+inline unsigned intersect_segment(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L,
+                                  Hit& hit) {
+  return intersect_segment(r, to_ray_space(r, c), seg, L, hit);
 }
 
 /// All 2^L pieces of a whole curve (the B primitive; the brute-force tracer).

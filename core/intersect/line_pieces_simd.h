@@ -46,13 +46,13 @@ inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) 
 }  // namespace detail
 
 /// intersect_segment, eight pieces per step. Returns the pieces tested.
-inline unsigned intersect_segment_simd(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L, Hit& hit) {
+inline unsigned intersect_segment_simd(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, unsigned L,
+                                       Hit& hit) {
   const unsigned s = seg.level();
   const unsigned count = 1u << (L - s);
   const unsigned first = seg.offset() << (L - s);
   const float du = 1.0f / float(1u << L);
   const uint32_t curve = uint32_t(seg.curve());
-  const RayCurve rc = to_ray_space(r, c);
   const auto& W = kPieceWeightsSoA.w[L];
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
   const __m256 sign = _mm256_set1_ps(-0.0f);
@@ -111,9 +111,14 @@ inline unsigned intersect_segment_simd(const RayPrecomp& r, const Curve& c, Segm
 #else
 inline constexpr bool kSimdPieces = false;
 
-inline unsigned intersect_segment_simd(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L, Hit& hit) {
-  return intersect_segment(r, c, seg, L, hit);
+inline unsigned intersect_segment_simd(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, unsigned L,
+                                       Hit& hit) {
+  return intersect_segment(r, rc, seg, L, hit);
 }
 #endif
+
+inline unsigned intersect_segment_simd(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L, Hit& hit) {
+  return intersect_segment_simd(r, to_ray_space(r, c), seg, L, hit);
+}
 
 }  // namespace hb

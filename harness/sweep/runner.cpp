@@ -16,6 +16,7 @@
 #include "core/hair/generate.h"
 #include "core/hair/load.h"
 #include "harness/agreement.h"
+#include "harness/memory.h"
 #include "harness/progress.h"
 #include "harness/ray_sets.h"
 #include "harness/render.h"
@@ -116,9 +117,6 @@ RaySetConfig ray_config(const SweepConfig& c, RayKind kind) {
   rc.levels = c.levels;
   return rc;
 }
-
-uint64_t rss_bytes(const std::string& field);
-void reset_peak_rss();
 
 class Runner {
  public:
@@ -273,11 +271,14 @@ class Runner {
     Built out{find_variant(vc.name).make()};
     try {
       reset_peak_rss();
-      uint64_t before = rss_bytes("VmRSS:");
+      uint64_t before = status_bytes("VmRSS:");
       with_threads(build_threads_, [&] { out.variant->build(run.curves, params_of(c_, vc, j.theta)); });
-      uint64_t peak = rss_bytes("VmHWM:");
+      uint64_t peak = status_bytes("VmHWM:");
       out.peak_bytes = peak > before ? peak - before : 0;
+    } catch (const std::bad_alloc&) {
+      throw OutOfMemory(out_of_memory_message("building " + j.label(c_) + " over " + std::to_string(run.curves->size()) + " curves"));
     } catch (const Error& e) {
+      if (dynamic_cast<const OutOfMemory*>(&e)) throw;
       throw Error(c_.source + ": variants[" + std::to_string(j.variant) + "] (" + vc.label + ") on " +
                   c_.models[j.model].name + ": " + e.what());
     }
@@ -389,17 +390,6 @@ class Runner {
   unsigned build_threads_ = 1;
   Progress* progress_ = nullptr;
 };
-
-/// A field of /proc/self/status in bytes ("VmRSS:", "VmHWM:"); 0 if absent.
-uint64_t rss_bytes(const std::string& field) {
-  std::ifstream in("/proc/self/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(field, 0) == 0) return std::stoull(line.substr(field.size())) * 1024;  // "… kB"
-  return 0;
-}
-
-/// Resets the kernel's peak-RSS mark of this process (Linux: clear_refs 5).
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 }  // namespace
 

@@ -89,6 +89,22 @@ TEST(LinePieces, SegmentsTestExactlyThePiecesOfTheWholeCurve) {
   }
 }
 
+TEST(LinePieces, SseRaySpaceTransformEqualsTheScalarOneBitForBit) {
+  Rng rng(5);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Curve c = test::random_curve(rng);
+    Ray ray{test::random_vec(rng, -5, 5), test::random_vec(rng, -1, 1)};
+    RayPrecomp r(ray);
+    RayCurve a = to_ray_space(r, c), b = to_ray_space_scalar(r, c);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(a.x[i]), std::bit_cast<uint32_t>(b.x[i])) << trial;
+      ASSERT_EQ(std::bit_cast<uint32_t>(a.y[i]), std::bit_cast<uint32_t>(b.y[i])) << trial;
+      ASSERT_EQ(std::bit_cast<uint32_t>(a.z[i]), std::bit_cast<uint32_t>(b.z[i])) << trial;
+      ASSERT_EQ(std::bit_cast<uint32_t>(a.w[i]), std::bit_cast<uint32_t>(b.w[i])) << trial;
+    }
+  }
+}
+
 TEST(BruteForce, ClosestHitWinsAndTiesGoToTheLowerIndex) {
   // Two parallel curves at depth 0 and 1, and a copy of the nearer one.
   Curve near = straight_x(0.1f), far = straight_x(0.1f);

@@ -96,13 +96,20 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       for (size_t i = 0; i < rays.size(); ++i) u_differs += got[i].valid() && got[i].u != reference[i].u;
       EXPECT_EQ(u_differs, 0u) << "SIMD and scalar kernels give different u, " << kind;
       std::vector<Hit> scalar_counted(rays.size());
-      EXPECT_EQ(scalar->trace_counted(rays, scalar_counted)->visits_leaf, v->trace_counted(rays, counted)->visits_leaf);
       std::optional<TraversalCounters> counters = v->trace_counted(rays, counted);
-      ASSERT_TRUE(counters.has_value());
+      std::optional<TraversalCounters> scalar_counters = scalar->trace_counted(rays, scalar_counted);
+      ASSERT_TRUE(counters.has_value() && scalar_counters.has_value());
+      EXPECT_EQ(scalar_counters->visits_leaf, counters->visits_leaf);
+      EXPECT_EQ(scalar_counters->piece_tests, counters->piece_tests) << "SIMD and scalar cull differently";
       EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";
       EXPECT_GT(counters->visits_leaf, 0u);
       EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);
-      EXPECT_GE(counters->piece_tests, counters->segment_tests);
+      // The hull cull (segment_cull.h) skips segments: at most 2^L pieces each,
+      // and some pieces wherever a hit was found.
+      EXPECT_LE(counters->piece_tests, counters->segment_tests << p.levels);
+      size_t kind_hits = 0;
+      for (const Hit& h : got) kind_hits += h.valid();
+      if (kind_hits) EXPECT_GT(counters->piece_tests, 0u);
       for (const Hit& h : got) hits += h.valid();
     }
     // Invariants, read off the arrays traversal reads.
