@@ -143,7 +143,14 @@ class EmbreeVariant final : public Variant {
 
   void trace(std::span<const Ray> rays, std::span<Hit> hits) const override {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
-      // Embree asks for flush-to-zero and denormals-are-zero in tracing threads.
+      // Embree asks for flush-to-zero and denormals-are-zero in tracing
+      // threads. The thread's own mode comes back when the tile is done:
+      // TBB workers (and the calling thread) go on to trace other variants
+      // in the same sweep, which must not inherit Embree's floating point.
+      struct MxcsrScope {
+        unsigned saved = _mm_getcsr();
+        ~MxcsrScope() { _mm_setcsr(saved); }
+      } mxcsr;
       _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
       _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
       RTCIntersectContext ctx;

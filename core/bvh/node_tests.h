@@ -123,7 +123,7 @@ inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& 
 #if defined(__AVX2__)
 inline constexpr bool kSimdNodes = true;
 
-inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+[[gnu::always_inline]] inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
   ChildHits h;
   h.mask = detail::slab_boxes4(r, _mm_load_ps(n.lower_x), _mm_load_ps(n.upper_x), _mm_load_ps(n.lower_y),
                                _mm_load_ps(n.upper_y), _mm_load_ps(n.lower_z), _mm_load_ps(n.upper_z), tfar,
@@ -132,7 +132,7 @@ inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r
   return h;
 }
 
-inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+[[gnu::always_inline]] inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
                                          Box3f (&boxes)[4]) {
   // decode_lower(lo, step, q) = lo + float(q)·step; decode_upper = hi − float(255 − q)·step.
   auto q4 = [](const uint8_t* q) {
@@ -165,7 +165,7 @@ inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame
   return h;
 }
 
-inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+[[gnu::always_inline]] inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
   const __m128 dx = _mm_set1_ps(r.ray.dir.x), dy = _mm_set1_ps(r.ray.dir.y), dz = _mm_set1_ps(r.ray.dir.z);
   const __m128 one = _mm_set1_ps(1.0f), sign = _mm_set1_ps(-0.0f);

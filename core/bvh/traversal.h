@@ -138,6 +138,8 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
           counters.segment_tests += ref.leaf_count();
         }
         const SegmentRef* refs = bvh.leaf_refs.data() + ref.leaf_first();
+        // Ask for every curve of the leaf first, so their loads overlap.
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) __builtin_prefetch(curves + refs[k].curve());
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
           const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
           if (!segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) continue;

@@ -12,7 +12,9 @@ namespace hb {
 
 /// One cubic Bézier curve with per-control-point radius. 64 bytes: the paper's
 /// "original curves stored once" (Section 4.2 counts them as primitive memory).
-struct alignas(16) Curve {
+/// Aligned to 64 so that each curve is one cache line, not two: the leaf test
+/// reads one line per segment (the size, and the memory counted, unchanged).
+struct alignas(64) Curve {
   std::array<Vec4f, 4> cp;  ///< 4 × 16 B: c0..c3 as (x, y, z, radius)
 };
 static_assert(sizeof(Curve) == 64, "a curve is four float4 control points");

@@ -46,7 +46,7 @@ inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) 
 }  // namespace detail
 
 /// intersect_segment, eight pieces per step. Returns the pieces tested.
-inline unsigned intersect_segment_simd(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, unsigned L,
+[[gnu::always_inline]] inline unsigned intersect_segment_simd(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, unsigned L,
                                        Hit& hit) {
   const unsigned s = seg.level();
   const unsigned count = 1u << (L - s);

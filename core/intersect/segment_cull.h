@@ -5,8 +5,9 @@
 // largest radius, leaves out the ray (the z axis), or its depth range lies
 // outside [tnear, tfar], no piece can be hit and the test is skipped.
 //
-// The segment's control points come from the curve's by a constant matrix per
-// (level, offset) (blossoming). The cull keeps a margin of 1e-5 of the
+// The segment's control points across the ray come from the curve's by a
+// constant matrix per (level, offset) (blossoming); depth and radius use the
+// whole curve's range, which contains the segment's. The cull keeps a margin of 1e-5 of the
 // coordinates' magnitude, a hundred times the rounding of the piece test, so
 // it never drops a hit the pieces would find: traversal with the cull returns
 // brute force's hits bit for bit (tests/variants checks it on every scene).
@@ -52,7 +53,7 @@ inline constexpr SegmentHullWeights kSegmentHullWeights{};
 
 /// Whether segment `seg` of the curve `rc` (in ray space) may be hit closer
 /// than tfar. False only when no piece can be.
-inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
+[[gnu::always_inline]] inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
   constexpr float kMargin = 1e-5f;
 #if defined(__SSE4_1__)
   __m128 x = _mm_load_ps(rc.x), y = _mm_load_ps(rc.y), z = _mm_load_ps(rc.z), w = _mm_load_ps(rc.w);
@@ -64,7 +65,9 @@ inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef 
       q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[2]), _mm_shuffle_ps(p, p, 0xaa)));
       return _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[3]), _mm_shuffle_ps(p, p, 0xff)));
     };
-    x = apply(x), y = apply(y), z = apply(z), w = apply(w);
+    // Across the ray only: depth and radius keep the whole curve's range,
+    // which holds the segment's (its control points are convex combinations).
+    x = apply(x), y = apply(y);
   }
   // Lanes become (x, y, z, w) of each control point; min and max over them.
   _MM_TRANSPOSE4_PS(x, y, z, w);
@@ -83,8 +86,6 @@ inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef 
     for (int i = 0; i < 4; ++i) {
       q.x[i] = m[0][i] * rc.x[0] + m[1][i] * rc.x[1] + m[2][i] * rc.x[2] + m[3][i] * rc.x[3];
       q.y[i] = m[0][i] * rc.y[0] + m[1][i] * rc.y[1] + m[2][i] * rc.y[2] + m[3][i] * rc.y[3];
-      q.z[i] = m[0][i] * rc.z[0] + m[1][i] * rc.z[1] + m[2][i] * rc.z[2] + m[3][i] * rc.z[3];
-      q.w[i] = m[0][i] * rc.w[0] + m[1][i] * rc.w[1] + m[2][i] * rc.w[2] + m[3][i] * rc.w[3];
     }
   }
   float l[4], h[4], a[4];

@@ -2,6 +2,10 @@
 // random hair and on small generated models, coherent and incoherent rays.
 #include <gtest/gtest.h>
 
+#include <tbb/parallel_for.h>
+#include <xmmintrin.h>
+
+#include <atomic>
 #include <map>
 
 #include "core/error.h"
@@ -196,7 +200,14 @@ TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
   EXPECT_GT(*r.leaves, 0u);
   EXPECT_GT(*r.aabb_nodes + *r.obb_nodes, 0u);
   EXPECT_FALSE(v->trace_counted(std::span<const Ray>(), std::span<Hit>()).has_value()) << "no counters: absent, not zero";
+  const unsigned csr = _mm_getcsr();
   v->trace(rays, hits);
+  // Embree's flush-to-zero stays inside its tiles: no thread keeps it for the
+  // variants a sweep traces next.
+  EXPECT_EQ(_mm_getcsr(), csr);
+  std::atomic<bool> leaked{false};
+  tbb::parallel_for(0, 4096, [&](int) { leaked = leaked || (_mm_getcsr() & (_MM_FLUSH_ZERO_ON | 0x40u)); });
+  EXPECT_FALSE(leaked) << "a TBB thread kept Embree's FTZ/DAZ mode";
   Agreement g = compare_hits(truth, hits);
   EXPECT_GE(g.hit_miss_rate(), 0.99) << g.to_json().dump();
   // Where strands lie closer than their width (the TressFX mohawk), a ribbon
