@@ -49,7 +49,9 @@ nlohmann::json git_provenance() {
   std::string dir = HB_SOURCE_DIR;
   std::string commit = run("git -C '" + dir + "' rev-parse HEAD");
   if (commit.empty()) return {{"commit", nullptr}, {"dirty", nullptr}, {"source_dir", dir}};
-  std::string status = run("git -C '" + dir + "' status --porcelain --untracked-files=no");
+  // results/ is what sweeps write (the documented regeneration commands
+  // replace committed result folders): it is output, not source.
+  std::string status = run("git -C '" + dir + "' status --porcelain --untracked-files=no -- . ':!results'");
   return {{"commit", commit}, {"dirty", !status.empty()}, {"source_dir", dir},
           {"describe", run("git -C '" + dir + "' log -1 --format=%s")}};
 }
