@@ -12,9 +12,9 @@ namespace hb {
 
 /// One cubic Bézier curve with per-control-point radius. 64 bytes: the paper's
 /// "original curves stored once" (Section 4.2 counts them as primitive memory).
-/// Aligned to 64 so that each curve is one cache line, not two: the leaf test
-/// reads one line per segment (the size, and the memory counted, unchanged).
-struct alignas(64) Curve {
+/// (Aligning it to 64, one cache line per curve, was measured: traversal gained
+/// nothing beyond noise and the build lost 10–20 %.)
+struct alignas(16) Curve {
   std::array<Vec4f, 4> cp;  ///< 4 × 16 B: c0..c3 as (x, y, z, radius)
 };
 static_assert(sizeof(Curve) == 64, "a curve is four float4 control points");
