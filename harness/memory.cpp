@@ -77,7 +77,10 @@ uint64_t memory_limit() { return g_limit; }
 
 std::string format_bytes(uint64_t bytes) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f GiB", double(bytes) / (1024.0 * 1024 * 1024));
+  if (bytes < (1ull << 30))
+    std::snprintf(buf, sizeof buf, "%.0f MiB", double(bytes) / (1024.0 * 1024));
+  else
+    std::snprintf(buf, sizeof buf, "%.1f GiB", double(bytes) / (1024.0 * 1024 * 1024));
   return buf;
 }
 

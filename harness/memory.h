@@ -44,7 +44,7 @@ uint64_t memory_limit();
 /// Whether set_memory_limit can take effect in this build.
 bool memory_limit_supported();
 
-/// "12.3 GiB"
+/// "12.3 GiB", or "400 MiB" below 1 GiB
 std::string format_bytes(uint64_t bytes);
 
 /// The message printed for std::bad_alloc: what ran out, the limit in force

@@ -1,12 +1,14 @@
 // hairbench trace: build one variant, trace a ray file, write hits and stats.
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include <tbb/info.h>
 
 #include "core/error.h"
 
 #include "harness/cli.h"
+#include "harness/memory.h"
 #include "core/ray/ray_set.h"
 #include "harness/trace_run.h"
 
@@ -61,7 +63,15 @@ void add_trace(CLI::App& app) {
       if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
       p.options["packets"] = args->packets;
       v = info.make();
-      v->build(curves, p);
+      try {
+        v->build(curves, p);
+      } catch (const std::bad_alloc&) {
+        std::ostringstream what;
+        what << "building " << info.name;
+        if (info.uses_theta) what << " θ=" << p.theta;
+        what << " over " << curves->size() << " curves";
+        throw OutOfMemory(out_of_memory_message(what.str()));
+      }
       result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
     });
     write_hits(args->out, result.hits);
