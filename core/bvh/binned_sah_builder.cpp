@@ -288,10 +288,14 @@ class Builder {
       return out;
     }
     const SplitPolicy& pol = cfg_.policy;
-    std::vector<Range> ranges = partition4(r, pol.oriented_candidates(), depth);
     // Inner-only OBBs: a node with a leaf child must keep AABBs, so its
-    // children are chosen by world-space splits alone.
-    if (pol.obb == ObbPlacement::inner_only && !all_inner(ranges)) ranges = partition4(r, false, depth);
+    // children are chosen by world-space splits alone. A range too small for
+    // four inner children (each more than a leaf) is split that way at once.
+    const bool inner_only = pol.obb == ObbPlacement::inner_only;
+    const bool oriented =
+        pol.oriented_candidates() && !(inner_only && r.size() < 4 * (size_t(cfg_.leaf_size) + 1));
+    std::vector<Range> ranges = partition4(r, oriented, depth);
+    if (inner_only && oriented && !all_inner(ranges)) ranges = partition4(r, false, depth);
     bool obb_allowed = pol.obb == ObbPlacement::anywhere || (pol.obb == ObbPlacement::inner_only && all_inner(ranges));
 
     uint32_t index = uint32_t(nodes.size());
