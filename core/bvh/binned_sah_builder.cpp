@@ -117,33 +117,48 @@ class Builder {
     Box3f cb;
     for (uint32_t i = begin; i < end; ++i) cb.extend(box_of(i).center());
     best.centroids = cb;
+    // One pass bins every axis (the boxes are read once, not once per axis);
+    // the bin of a box is bin_of's, so apply() partitions by the same bins.
+    std::array<std::array<Box3f, kMaxBins>, 3> bin_box{};
+    std::array<std::array<uint32_t, kMaxBins>, 3> bin_n{};
+    float scale[3];
+    bool live[3];
     for (int axis = 0; axis < 3; ++axis) {
       float ext = cb.upper[axis] - cb.lower[axis];
-      if (!(ext > 0.0f)) continue;
-      std::array<Box3f, kMaxBins> bin_box{};
-      std::array<uint32_t, kMaxBins> bin_n{};
-      Split probe = best;
-      probe.axis = axis;
-      for (uint32_t i = begin; i < end; ++i) {
-        const Box3f b = box_of(i);
-        int k = bin_of(probe, b);
-        bin_box[k].extend(b);
-        ++bin_n[k];
+      live[axis] = ext > 0.0f;
+      scale[axis] = live[axis] ? float(bins_) * 0.99999f / ext : 0.0f;
+    }
+    if (!live[0] && !live[1] && !live[2]) {
+      best.kind = Split::none;
+      return best;
+    }
+    const int last_bin = int(bins_) - 1;
+    for (uint32_t i = begin; i < end; ++i) {
+      const Box3f b = box_of(i);
+      const Vec3f c = b.center();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!live[axis]) continue;
+        int k = std::clamp(int((c[axis] - cb.lower[axis]) * scale[axis]), 0, last_bin);
+        bin_box[axis][k].extend(b);
+        ++bin_n[axis][k];
       }
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!live[axis]) continue;
       // Sweep: right_cost[k] = A(bins k..B−1) · N(bins k..B−1).
       std::array<float, kMaxBins> right_cost{};
       Box3f acc;
       uint32_t n = 0;
       for (int k = int(bins_) - 1; k > 0; --k) {
-        acc.extend(bin_box[k]);
-        n += bin_n[k];
+        acc.extend(bin_box[axis][k]);
+        n += bin_n[axis][k];
         right_cost[k] = acc.half_area() * float(n);
       }
       acc = Box3f{};
       n = 0;
       for (unsigned k = 1; k < bins_; ++k) {
-        acc.extend(bin_box[k - 1]);
-        n += bin_n[k - 1];
+        acc.extend(bin_box[axis][k - 1]);
+        n += bin_n[axis][k - 1];
         if (n == 0 || n == end - begin) continue;
         float cost = node_cost * parent_area + cfg_.costs.prim * (acc.half_area() * float(n) + right_cost[k]);
         if (cost < best.cost) {
