@@ -62,7 +62,10 @@ def test_rays_and_hits_round_trip(model: Path, tmp_path: Path):
     m = s["memory_bytes"]
     assert m["total"] == m["aabb"] + m["quant"] + m["obb"] + m["leaf"] + m["curves"]
     assert s["hits"] == int((~miss).sum())
-    assert s["counters"]["piece_tests"] >= s["counters"]["segment_tests"] > 0
+    # The hull cull skips segments no piece can hit: at most 2^L pieces per
+    # segment reached, and some wherever a ray hits.
+    c = s["counters"]
+    assert c["segment_tests"] > 0 and 0 < c["piece_tests"] <= c["segment_tests"] << s["levels"]
 
 
 def test_bad_model_is_a_clear_error(tmp_path: Path):
