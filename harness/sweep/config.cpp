@@ -160,7 +160,8 @@ class Section {
 
 std::string index_path(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
-ModelConfig parse_model(const json& j, const std::string& path, const std::string& source, json& as_run) {
+ModelConfig parse_model(const json& j, const std::string& path, const std::string& source, ModelFiles files,
+                        json& as_run) {
   Section s(j, path, "models[]", source);
   ModelConfig m;
   m.name = s.string("name");
@@ -186,7 +187,7 @@ ModelConfig parse_model(const json& j, const std::string& path, const std::strin
     fs::path p(file);
     if (p.is_relative()) p = fs::path(source).parent_path() / p;
     m.file = p.lexically_normal().string();
-    if (!fs::exists(m.file)) s.fail(s.at("file"), "no such file: " + m.file);
+    if (files == ModelFiles::must_exist && !fs::exists(m.file)) s.fail(s.at("file"), "no such file: " + m.file);
   }
   m.style = s.string("style");
   if (m.style.empty() && m.generate) m.style = m.generate->style;
@@ -257,7 +258,7 @@ std::optional<RayKindConfig> parse_rays(Section& rays, std::string_view kind, co
 
 }  // namespace
 
-SweepConfig parse_sweep_config(const json& j, const std::string& source) {
+SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFiles files) {
   Section top(j, "", "", source);
   SweepConfig c;
   c.source = source;
@@ -269,7 +270,7 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source) {
   if (models.empty()) top.fail("models", "at least one model is needed");
   for (size_t i = 0; i < models.size(); ++i) {
     std::string path = index_path("models", i);
-    c.models.push_back(parse_model(models[i], path, source, top.as_run["models"][i]));
+    c.models.push_back(parse_model(models[i], path, source, files, top.as_run["models"][i]));
     for (size_t k = 0; k < i; ++k)
       if (c.models[k].name == c.models[i].name)
         top.fail(path + ".name", "'" + c.models[i].name + "' is also models[" + std::to_string(k) + "]'s name");

@@ -73,9 +73,14 @@ struct SweepConfig {
   nlohmann::json as_run;  ///< the config with every default filled in (meta.json's "config")
 };
 
+/// Whether parsing checks that model files exist: a sweep needs them; merge
+/// only re-reads the plan from a meta.json, wherever the models are.
+enum class ModelFiles { must_exist, unchecked };
+
 /// Parses and checks a config; `source` names it in errors and anchors
 /// relative paths.
-SweepConfig parse_sweep_config(const nlohmann::json& j, const std::string& source);
+SweepConfig parse_sweep_config(const nlohmann::json& j, const std::string& source,
+                               ModelFiles files = ModelFiles::must_exist);
 
 /// Reads and parses a config file.
 SweepConfig read_sweep_config(const std::string& path);

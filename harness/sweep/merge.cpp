@@ -11,7 +11,6 @@
 #include "core/error.h"
 #include "harness/sweep/results_writer.h"
 #include "harness/sweep/runner.h"
-#include "variants/registry.h"
 
 namespace hb {
 
@@ -31,17 +30,12 @@ json read_meta(const std::string& dir) {
 }
 
 /// Every build key of the config, in run order (the same order as plan_sweep).
-std::vector<std::string> planned_keys(const json& config) {
+/// The build keys of the config in meta.json, in the sweep's order: the
+/// sweep's own plan, parsed without needing the model files here.
+std::vector<std::string> planned_keys(const json& config, const std::string& source) {
+  SweepConfig c = parse_sweep_config(config, source, ModelFiles::unchecked);
   std::vector<std::string> keys;
-  for (const json& m : config.at("models"))
-    for (const json& v : config.at("variants")) {
-      std::string model = m.at("name"), label = v.at("label");
-      if (!find_variant(v.at("name")).uses_theta) {
-        keys.push_back(build_key(model, label, ""));
-        continue;
-      }
-      for (const json& t : m.at("thetas")) keys.push_back(build_key(model, label, theta_text(t.get<float>())));
-    }
+  for (const SweepJob& j : plan_sweep(c)) keys.push_back(j.key(c));
   return keys;
 }
 }  // namespace
@@ -74,7 +68,7 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
                 "): timings of different machines do not compare; pass --mixed-hosts to merge anyway");
   }
 
-  std::vector<std::string> plan = planned_keys(metas.front().at("config"));
+  std::vector<std::string> plan = planned_keys(metas.front().at("config"), (fs::path(dirs.front()) / "meta.json").string());
   std::map<std::string, size_t> order;
   for (size_t i = 0; i < plan.size(); ++i) order[plan[i]] = i;
   std::stable_sort(rows.begin(), rows.end(), [&](const ResultRow& a, const ResultRow& b) {

@@ -90,6 +90,17 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
   }
 }
 
+TEST(SweepConfig, MergeReadsThePlanWithoutTheModelFiles) {
+  json j = minimal();
+  j["models"][1].erase("generate");
+  j["models"][1]["file"] = "missing.tfx";
+  j["models"][1]["radius"] = 0.01;
+  EXPECT_THROW(parse_sweep_config(j, "/cfg/test.json"), Error);
+  SweepConfig c = parse_sweep_config(j, "/cfg/test.json", ModelFiles::unchecked);
+  EXPECT_EQ(c.models[1].file, "/cfg/missing.tfx");
+  EXPECT_EQ(plan_sweep(c).size(), 1u + 2 + 1 + 1 + 1 + 1) << "B and Embree once per model, quant-bt once per θ";
+}
+
 TEST(SweepConfig, ReadmeIsTheKeyTable) {
   std::ifstream in(std::string(HB_SOURCE_DIR) + "/configs/README.md");
   ASSERT_TRUE(in) << "configs/README.md is missing";
