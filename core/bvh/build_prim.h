@@ -9,9 +9,7 @@
 #include "core/curve/bezier.h"
 #include "core/curve/segment.h"
 
-#if defined(__SSE2__)
-#include <xmmintrin.h>
-#endif
+#include "core/curve/curve_lanes.h"
 
 namespace hb {
 
@@ -36,20 +34,15 @@ inline Box3f pad_bounds(Box3f b) {
 }
 
 /// Padded bounds of a primitive in a frame: pad_bounds(bounds_in(p.cp, f)),
-/// the four control points transformed at once (SSE). The products and sums
+/// the four control points transformed at once (curve_lanes.h). The products and sums
 /// are bounds_in's in its order; min and max over the points are order-free
 /// but for the sign of a zero, which the pad (a positive amount subtracted
 /// and added) removes, so both give the same bits (tests/core checks it).
 inline Box3f prim_bounds_in(const BuildPrim& p, const Frame& f) {
 #if defined(__SSE2__)
-  __m128 x = _mm_loadu_ps(&p.cp.cp[0].x), y = _mm_loadu_ps(&p.cp.cp[1].x);
-  __m128 z = _mm_loadu_ps(&p.cp.cp[2].x), w = _mm_loadu_ps(&p.cp.cp[3].x);
-  _MM_TRANSPOSE4_PS(x, y, z, w);  // x, y, z, radius of the four points
-  auto dot = [&](Vec3f v) {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(v.x), x), _mm_mul_ps(_mm_set1_ps(v.y), y)),
-                      _mm_mul_ps(_mm_set1_ps(v.z), z));
-  };
-  __m128 lx = dot(f.vx), ly = dot(f.vy), lz = dot(f.vz), r = w;
+  // The points minus a zero origin: x − 0 is x, bit for bit.
+  const CurveLanes c = to_frame_lanes(p.cp, Vec3f(0.0f), f);
+  __m128 lx = c.x, ly = c.y, lz = c.z, r = c.w;
   _MM_TRANSPOSE4_PS(lx, ly, lz, r);  // now one point (x, y, z, radius) per register
   const __m128 lo = _mm_min_ps(_mm_min_ps(lx, ly), _mm_min_ps(lz, r));
   const __m128 hi = _mm_max_ps(_mm_max_ps(lx, ly), _mm_max_ps(lz, r));

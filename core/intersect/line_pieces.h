@@ -17,9 +17,7 @@
 #include "core/curve/segment.h"
 #include "core/ray/ray.h"
 
-#if defined(__SSE2__)
-#include <xmmintrin.h>
-#endif
+#include "core/curve/curve_lanes.h"
 
 namespace hb {
 
@@ -65,21 +63,12 @@ inline RayCurve to_ray_space_scalar(const RayPrecomp& r, const Curve& c) {
 /// (tests/core/line_pieces_test.cpp checks it).
 inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
 #if defined(__SSE2__)
-  __m128 px = _mm_loadu_ps(&c.cp[0].x), py = _mm_loadu_ps(&c.cp[1].x);
-  __m128 pz = _mm_loadu_ps(&c.cp[2].x), pw = _mm_loadu_ps(&c.cp[3].x);
-  _MM_TRANSPOSE4_PS(px, py, pz, pw);  // now x, y, z and w of the four points
-  const __m128 qx = _mm_sub_ps(px, _mm_set1_ps(r.ray.org.x));
-  const __m128 qy = _mm_sub_ps(py, _mm_set1_ps(r.ray.org.y));
-  const __m128 qz = _mm_sub_ps(pz, _mm_set1_ps(r.ray.org.z));
-  auto dot = [&](Vec3f v) {  // v.x·q.x + v.y·q.y + v.z·q.z, left to right as hb::dot
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(v.x), qx), _mm_mul_ps(_mm_set1_ps(v.y), qy)),
-                      _mm_mul_ps(_mm_set1_ps(v.z), qz));
-  };
+  const CurveLanes l = to_frame_lanes(c, r.ray.org, r.space);
   RayCurve rc;
-  _mm_store_ps(rc.x, dot(r.space.vx));
-  _mm_store_ps(rc.y, dot(r.space.vy));
-  _mm_store_ps(rc.z, dot(r.space.vz));
-  _mm_store_ps(rc.w, pw);
+  _mm_store_ps(rc.x, l.x);
+  _mm_store_ps(rc.y, l.y);
+  _mm_store_ps(rc.z, l.z);
+  _mm_store_ps(rc.w, l.w);
   return rc;
 #else
   return to_ray_space_scalar(r, c);
