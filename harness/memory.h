@@ -57,4 +57,15 @@ struct OutOfMemory : Error {
   using Error::Error;
 };
 
+/// Runs f; a std::bad_alloc from it becomes OutOfMemory naming `doing`
+/// ("building quant-bt θ=0.015 over 250800 curves").
+template <class F>
+void naming_out_of_memory(const std::string& doing, F&& f) {
+  try {
+    f();
+  } catch (const std::bad_alloc&) {
+    throw OutOfMemory(out_of_memory_message(doing));
+  }
+}
+
 }  // namespace hb

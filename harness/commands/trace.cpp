@@ -63,15 +63,11 @@ void add_trace(CLI::App& app) {
       if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
       p.options["packets"] = args->packets;
       v = info.make();
-      try {
-        v->build(curves, p);
-      } catch (const std::bad_alloc&) {
-        std::ostringstream what;
-        what << "building " << info.name;
-        if (info.uses_theta) what << " θ=" << p.theta;
-        what << " over " << curves->size() << " curves";
-        throw OutOfMemory(out_of_memory_message(what.str()));
-      }
+      std::ostringstream what;
+      what << "building " << info.name;
+      if (info.uses_theta) what << " θ=" << p.theta;
+      what << " over " << curves->size() << " curves";
+      naming_out_of_memory(what.str(), [&] { v->build(curves, p); });
       result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
     });
     write_hits(args->out, result.hits);

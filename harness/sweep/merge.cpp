@@ -29,7 +29,6 @@ json read_meta(const std::string& dir) {
   }
 }
 
-/// Every build key of the config, in run order (the same order as plan_sweep).
 /// The build keys of the config in meta.json, in the sweep's order: the
 /// sweep's own plan, parsed without needing the model files here.
 std::vector<std::string> planned_keys(const json& config, const std::string& source) {

@@ -272,13 +272,14 @@ class Runner {
     try {
       reset_peak_rss();
       uint64_t before = status_bytes("VmRSS:");
-      with_threads(build_threads_, [&] { out.variant->build(run.curves, params_of(c_, vc, j.theta)); });
+      naming_out_of_memory("building " + j.label(c_) + " over " + std::to_string(run.curves->size()) + " curves", [&] {
+        with_threads(build_threads_, [&] { out.variant->build(run.curves, params_of(c_, vc, j.theta)); });
+      });
       uint64_t peak = status_bytes("VmHWM:");
       out.peak_bytes = peak > before ? peak - before : 0;
-    } catch (const std::bad_alloc&) {
-      throw OutOfMemory(out_of_memory_message("building " + j.label(c_) + " over " + std::to_string(run.curves->size()) + " curves"));
+    } catch (const OutOfMemory&) {
+      throw;
     } catch (const Error& e) {
-      if (dynamic_cast<const OutOfMemory*>(&e)) throw;
       throw Error(c_.source + ": variants[" + std::to_string(j.variant) + "] (" + vc.label + ") on " +
                   c_.models[j.model].name + ": " + e.what());
     }
