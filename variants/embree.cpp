@@ -95,7 +95,7 @@ class EmbreeVariant final : public Variant {
     if (accel != "default") config += ",hair_accel=" + accel;
     if (!max_isa.empty()) config += ",max_isa=" + max_isa;
     capture_stdout([&] { device_ = rtcNewDevice(config.c_str()); });
-    if (!device_) throw Error("embree: rtcNewDevice(\"" + config + "\") failed: " + error_string());
+    if (!device_) throw Error("embree: rtcNewDevice(\"" + config + "\") failed: " + error_string(rtcGetDeviceError(nullptr)));
     rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeVariant::monitor, this);
 
     // Shared float4 vertex buffer: our curves are 4 control points each.
@@ -127,7 +127,7 @@ class EmbreeVariant final : public Variant {
     parse_statistics(log);
     RTCError err = rtcGetDeviceError(device_);
     if (err == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();  // the caller names what ran out
-    if (err != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string());
+    if (err != RTC_ERROR_NONE) throw Error("embree: rtcCommitScene failed: " + error_string(err));
 
     report_.primitives = n;
     report_.memory.bvh_unsplit = uint64_t(std::max<int64_t>(0, bytes_.load()));
@@ -216,8 +216,9 @@ class EmbreeVariant final : public Variant {
     static_cast<EmbreeVariant*>(self)->bytes_ += bytes;
     return true;
   }
-  std::string error_string() const {
-    switch (rtcGetDeviceError(device_)) {
+  /// rtcGetDeviceError clears the error it returns: read it once, then name it.
+  static std::string error_string(RTCError e) {
+    switch (e) {
       case RTC_ERROR_NONE: return "no error";
       case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
       case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
