@@ -1,5 +1,6 @@
 #include "harness/memory.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <cmath>
@@ -22,7 +23,10 @@ uint64_t g_limit = 0;
 
 uint64_t status_bytes(const std::string& field) { return kb_field("/proc/self/status", field); }
 
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+void reset_peak_rss() {
+  malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
 
 uint64_t available_memory() { return kb_field("/proc/meminfo", "MemAvailable:"); }
 

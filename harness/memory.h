@@ -22,7 +22,11 @@ namespace hb {
 /// A field of /proc/self/status in bytes ("VmRSS:", "VmHWM:"); 0 if absent.
 uint64_t status_bytes(const std::string& field);
 
-/// Resets the kernel's peak-RSS mark of this process (Linux: clear_refs 5).
+/// Resets the kernel's peak-RSS mark of this process (Linux: clear_refs 5),
+/// after handing the allocator's free memory back to the system
+/// (malloc_trim). Without that, a build that reuses memory an earlier one
+/// freed would add nothing to the resident size and its peak would read near
+/// zero: a sweep's later builds would look free.
 void reset_peak_rss();
 
 /// MemAvailable of /proc/meminfo in bytes; 0 if unknown.

@@ -29,24 +29,29 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
   unsigned max_level = std::min<unsigned>(kMaxSubdivisionLevel, params.levels);
-  std::vector<SegmentRef> refs = subdivide_curves(*curves, theta, max_level);
-  std::vector<BuildPrim> prims = make_build_prims(*curves, refs);
-  report_.prim_gen_seconds = seconds_since(t0);
-
-  auto t1 = std::chrono::steady_clock::now();
   BuilderConfig cfg;
   cfg.leaf_size = params.leaf_size;
   cfg.policy = comp_.policy;
   cfg.seed = params.seed;
-  BuildTree tree = build_binned_sah(prims, cfg);
-  report_.build_seconds = seconds_since(t1);
+  BuildTree tree;
+  {
+    // The references and the build primitives live only as long as they are
+    // needed: the build's peak memory is part of what a variant costs.
+    std::vector<BuildPrim> prims = make_build_prims(*curves, subdivide_curves(*curves, theta, max_level));
+    report_.prim_gen_seconds = seconds_since(t0);
+
+    auto t1 = std::chrono::steady_clock::now();
+    tree = build_binned_sah(prims, *curves, cfg);
+    report_.build_seconds = seconds_since(t1);
+  }
 
   auto t2 = std::chrono::steady_clock::now();
   bvh_ = write_nodes(tree, curves, params.levels, comp_.layout);
   report_.compress_seconds = seconds_since(t2);
+  report_.primitives = tree.prims.size();
+  tree = BuildTree{};
 
   BvhStatistics st = compute_statistics(bvh_, cfg.costs);
-  report_.primitives = refs.size();
   report_.memory = bvh_.memory();
   report_.aabb_nodes = st.aabb_nodes;
   report_.quant_nodes = st.quant_nodes;

@@ -17,9 +17,9 @@ std::vector<BuildPrim> make_build_prims(const std::vector<Curve>& curves, std::s
   tbb::parallel_for(size_t(0), refs.size(), [&](size_t i) {
     BuildPrim& p = prims[i];
     p.ref = refs[i];
-    p.cp = segment_curve(curves[refs[i].curve()], refs[i]);
-    p.box = pad_bounds(bounds(p.cp));
-    Vec3f d = dominant_direction(p.cp);
+    const Curve& c = curves[refs[i].curve()];
+    p.box = segment_bounds_in(c, refs[i], Frame{});
+    Vec3f d = dominant_direction(segment_curve(c, refs[i]));
     float len = length(d);
     p.dir = (len > 0.0f && std::isfinite(len)) ? d / len : Vec3f{0, 0, 1};
   });
@@ -42,6 +42,7 @@ struct Split {
   int axis = 0, pos = 0;   ///< object splits: left iff bin(centroid[axis]) < pos
   Box3f centroids;         ///< object splits: centroid bounds the bins span
   Frame frame[2];          ///< hair space: frame[0] for both; cluster: one per side
+  Box3f side_box[2];       ///< cluster: each side's bounds in its frame
   bool oriented() const { return kind == hair_space || kind == cluster; }
 };
 
@@ -50,20 +51,22 @@ struct Range {
   uint32_t begin, end;
   Box3f aabb;
   std::optional<Frame> frame;  ///< the frame the split that made it was judged in
+  Box3f frame_box;             ///< with frame: the range's bounds in it
   uint32_t size() const { return end - begin; }
 };
 
 class Builder {
  public:
-  Builder(std::vector<BuildPrim>& prims, const BuilderConfig& cfg) : prims_(prims), cfg_(cfg) {
+  Builder(std::vector<BuildPrim>& prims, const std::vector<Curve>& curves, const BuilderConfig& cfg)
+      : prims_(prims), curves_(curves), cfg_(cfg) {
     scratch_.resize(prims.size());
     bins_ = std::clamp(cfg.bins, 2u, kMaxBins);
   }
 
   BuildTree run() {
     BuildTree tree;
-    Range all{0, uint32_t(prims_.size()), world_bounds(0, uint32_t(prims_.size())), std::nullopt};
-    tree.root = build(all, 0, tree.nodes);
+    Range all{0, uint32_t(prims_.size()), world_bounds(0, uint32_t(prims_.size())), std::nullopt, {}};
+    tree.root = build(all, 0, tree);
     tree.prims.resize(prims_.size());
     for (size_t i = 0; i < prims_.size(); ++i) tree.prims[i] = prims_[i].ref;
     return tree;
@@ -71,15 +74,20 @@ class Builder {
 
  private:
   std::vector<BuildPrim>& prims_;
+  const std::vector<Curve>& curves_;
   const BuilderConfig& cfg_;
   std::vector<Box3f> scratch_;  ///< per-primitive boxes in a candidate frame
   unsigned bins_;
 
   /// Ranges at least this large build their four subtrees as parallel TBB
-  /// tasks. Every random choice is keyed by its primitive range and subtrees
-  /// are appended in child order, so the tree is the serial one, node for node.
+  /// tasks. Every random choice is keyed by its primitive range, so the tree
+  /// is the serial one; only the order of BuildTree::nodes differs.
   static constexpr uint32_t kParallelRange = 4096;
 
+  /// A primitive's padded bounds in a frame, from its curve.
+  Box3f bounds_in(const BuildPrim& p, const Frame& f) const {
+    return segment_bounds_in(curves_[p.ref.curve()], p.ref, f);
+  }
   Box3f world_bounds(uint32_t begin, uint32_t end) const {
     Box3f b;
     for (uint32_t i = begin; i < end; ++i) b.extend(prims_[i].box);
@@ -87,7 +95,7 @@ class Builder {
   }
   Box3f frame_bounds(uint32_t begin, uint32_t end, const Frame& f) const {
     Box3f b;
-    for (uint32_t i = begin; i < end; ++i) b.extend(prim_bounds_in(prims_[i], f));
+    for (uint32_t i = begin; i < end; ++i) b.extend(bounds_in(prims_[i], f));
     return b;
   }
   Rng rng_for(uint32_t begin, uint32_t end, uint64_t salt) const {
@@ -172,6 +180,24 @@ class Builder {
     return best;
   }
 
+  /// Moves the primitives of [begin, end) for which left(i) holds to the
+  /// front, keeping scratch_ beside them; returns the first of the others.
+  /// std::partition's swaps for bidirectional iterators, so the order (and
+  /// the tree) does not depend on the standard library.
+  template <class Left>
+  uint32_t partition_range(uint32_t begin, uint32_t end, Left left) {
+    uint32_t i = begin, j = end;
+    for (;;) {
+      while (i < j && left(i)) ++i;
+      while (i < j && !left(j - 1)) --j;
+      if (i >= j) return i;
+      --j;
+      std::swap(prims_[i], prims_[j]);
+      std::swap(scratch_[i], scratch_[j]);
+      ++i;
+    }
+  }
+
   /// Similar-orientation clustering (Woop et al. 2014): a random primitive and
   /// the one most misaligned with it seed two clusters; every primitive joins
   /// the seed it is more aligned with. Cost from each cluster's bounds in its
@@ -192,11 +218,13 @@ class Builder {
     uint32_t n[2] = {0, 0};
     for (uint32_t i = begin; i < end; ++i) {
       int side = in_second_cluster(da, db, prims_[i].dir);
-      box[side].extend(prim_bounds_in(prims_[i], s.frame[side]));
+      box[side].extend(bounds_in(prims_[i], s.frame[side]));
       ++n[side];
     }
     if (n[0] == 0 || n[1] == 0) return s;
     s.kind = Split::cluster;
+    s.side_box[0] = box[0];
+    s.side_box[1] = box[1];
     s.cost = cfg_.costs.obb_node * parent_area +
              cfg_.costs.prim * (box[0].half_area() * float(n[0]) + box[1].half_area() * float(n[1]));
     return s;
@@ -214,7 +242,7 @@ class Builder {
     Rng rng = rng_for(r.begin, r.end, 1);
     if (cfg_.policy.hair_space_split) {
       Frame f = random_hair_space(rng, r.begin, r.end);
-      for (uint32_t i = r.begin; i < r.end; ++i) scratch_[i] = prim_bounds_in(prims_[i], f);
+      for (uint32_t i = r.begin; i < r.end; ++i) scratch_[i] = bounds_in(prims_[i], f);
       Split s = object_split(r.begin, r.end, [&](uint32_t i) { return scratch_[i]; }, Split::hair_space,
                              cfg_.costs.obb_node, area);
       s.frame[0] = s.frame[1] = f;
@@ -227,28 +255,37 @@ class Builder {
     return best;
   }
 
-  /// Splits r in two; the halves are never empty.
+  /// Splits r in two; the halves are never empty. A hair-space split reads
+  /// the boxes find_split left in scratch_ for this range; its halves, like a
+  /// cluster split's, take their bounds in their frame from the split.
   std::pair<Range, Range> apply(const Range& r, const Split& s) {
-    BuildPrim* first = prims_.data() + r.begin;
-    BuildPrim* last = prims_.data() + r.end;
-    BuildPrim* mid = first;
+    uint32_t m = r.begin;
     if (s.kind == Split::world) {
-      mid = std::partition(first, last, [&](const BuildPrim& p) { return bin_of(s, p.box) < s.pos; });
+      m = partition_range(r.begin, r.end, [&](uint32_t i) { return bin_of(s, prims_[i].box) < s.pos; });
     } else if (s.kind == Split::hair_space) {
-      mid = std::partition(first, last,
-                           [&](const BuildPrim& p) { return bin_of(s, prim_bounds_in(p, s.frame[0])) < s.pos; });
+      m = partition_range(r.begin, r.end, [&](uint32_t i) { return bin_of(s, scratch_[i]) < s.pos; });
     } else if (s.kind == Split::cluster) {
-      mid = std::partition(first, last, [&](const BuildPrim& p) {
-        return in_second_cluster(s.frame[0].vz, s.frame[1].vz, p.dir) == 0;
+      m = partition_range(r.begin, r.end, [&](uint32_t i) {
+        return in_second_cluster(s.frame[0].vz, s.frame[1].vz, prims_[i].dir) == 0;
       });
     }
-    if (mid == first || mid == last) mid = first + r.size() / 2;  // no usable split: halve by index
-    uint32_t m = uint32_t(mid - prims_.data());
-    Range left{r.begin, m, world_bounds(r.begin, m), std::nullopt};
-    Range right{m, r.end, world_bounds(m, r.end), std::nullopt};
+    const bool halved = m == r.begin || m == r.end;
+    if (halved) m = r.begin + r.size() / 2;  // no usable split: halve by index
+    Range left{r.begin, m, world_bounds(r.begin, m), std::nullopt, {}};
+    Range right{m, r.end, world_bounds(m, r.end), std::nullopt, {}};
     if (s.oriented()) {
       left.frame = s.frame[0];
       right.frame = s.frame[1];
+      if (s.kind == Split::hair_space) {
+        for (uint32_t i = left.begin; i < left.end; ++i) left.frame_box.extend(scratch_[i]);
+        for (uint32_t i = right.begin; i < right.end; ++i) right.frame_box.extend(scratch_[i]);
+      } else if (!halved) {
+        left.frame_box = s.side_box[0];
+        right.frame_box = s.side_box[1];
+      } else {
+        left.frame_box = frame_bounds(left.begin, left.end, *left.frame);
+        right.frame_box = frame_bounds(right.begin, right.end, *right.frame);
+      }
     }
     return {left, right};
   }
@@ -282,18 +319,18 @@ class Builder {
   /// split was judged in, its own random hair space, and the world frame.
   OrientedBox best_obb(const Range& r) const {
     OrientedBox best{Frame{}, r.aabb};
-    auto consider = [&](const Frame& f) {
-      Box3f b = frame_bounds(r.begin, r.end, f);
+    auto consider = [&](const Frame& f, const Box3f& b) {
       if (b.half_area() < best.box.half_area()) best = {f, b};
     };
-    if (r.frame) consider(*r.frame);
+    if (r.frame) consider(*r.frame, r.frame_box);
     Rng rng = rng_for(r.begin, r.end, 2);
-    consider(random_hair_space(rng, r.begin, r.end));
+    Frame f = random_hair_space(rng, r.begin, r.end);
+    consider(f, frame_bounds(r.begin, r.end, f));
     return best;
   }
 
-  /// The subtree of r; its inner nodes go to `nodes` in depth-first order.
-  BuildChild build(const Range& r, unsigned depth, std::vector<BuildNode>& nodes) {
+  /// The subtree of r; its inner nodes go to tree.nodes.
+  BuildChild build(const Range& r, unsigned depth, BuildTree& tree) {
     BuildChild out;
     out.count = r.size();
     out.aabb = r.aabb;
@@ -313,58 +350,41 @@ class Builder {
     if (inner_only && oriented && !all_inner(ranges)) ranges = partition4(r, false, depth);
     bool obb_allowed = pol.obb == ObbPlacement::anywhere || (pol.obb == ObbPlacement::inner_only && all_inner(ranges));
 
-    uint32_t index = uint32_t(nodes.size());
-    nodes.emplace_back();
     BuildNode node;
     node.child_count = uint8_t(ranges.size());
+    std::array<OrientedBox, 4> obbs;
     if (obb_allowed) {
       // The SAH decides between AABB and OBB children for this node.
       float area = r.aabb.half_area();
       float cost_aabb = cfg_.costs.aabb_node * area, cost_obb = cfg_.costs.obb_node * area;
       for (size_t i = 0; i < ranges.size(); ++i) {
-        node.child[i].obb = best_obb(ranges[i]);
+        obbs[i] = best_obb(ranges[i]);
         cost_aabb += cfg_.costs.prim * ranges[i].aabb.half_area() * float(ranges[i].size());
-        cost_obb += cfg_.costs.prim * node.child[i].obb.box.half_area() * float(ranges[i].size());
+        cost_obb += cfg_.costs.prim * obbs[i].box.half_area() * float(ranges[i].size());
       }
       node.oriented = cost_obb < cost_aabb;
+      if (node.oriented) node.obbs = uint32_t(tree.obbs.push_back(obbs) - tree.obbs.begin());
     }
-    BuildChild built[4];
     if (r.size() >= kParallelRange) {
-      // Each subtree into its own node list, then appended in child order:
-      // the depth-first numbering of the serial build.
-      std::vector<BuildNode> sub[4];
       tbb::task_group tasks;
       for (size_t i = 0; i < ranges.size(); ++i)
-        tasks.run([&, i] { built[i] = build(ranges[i], depth + 1, sub[i]); });
+        tasks.run([&, i] { node.child[i] = build(ranges[i], depth + 1, tree); });
       tasks.wait();
-      for (size_t i = 0; i < ranges.size(); ++i) {
-        uint32_t offset = uint32_t(nodes.size());
-        for (BuildNode& n : sub[i])
-          for (int c = 0; c < n.child_count; ++c)
-            if (!n.child[c].leaf) n.child[c].index += offset;
-        if (!built[i].leaf) built[i].index += offset;
-        nodes.insert(nodes.end(), sub[i].begin(), sub[i].end());
-      }
     } else {
-      for (size_t i = 0; i < ranges.size(); ++i) built[i] = build(ranges[i], depth + 1, nodes);
+      for (size_t i = 0; i < ranges.size(); ++i) node.child[i] = build(ranges[i], depth + 1, tree);
     }
-    for (size_t i = 0; i < ranges.size(); ++i) {
-      OrientedBox obb = node.child[i].obb;
-      node.child[i] = built[i];
-      node.child[i].obb = obb;
-    }
-    nodes[index] = node;
-    out.index = index;
+    out.index = uint32_t(tree.nodes.push_back(node) - tree.nodes.begin());
     return out;
   }
 };
 
 }  // namespace
 
-BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const BuilderConfig& config) {
+BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const std::vector<Curve>& curves,
+                           const BuilderConfig& config) {
   BuilderConfig cfg = config;
   cfg.leaf_size = std::clamp(cfg.leaf_size, 1u, 16u);
-  return Builder(prims, cfg).run();
+  return Builder(prims, curves, cfg).run();
 }
 
 }  // namespace hb

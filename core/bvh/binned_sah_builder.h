@@ -33,7 +33,9 @@ struct BuilderConfig {
   uint64_t seed = 1;
 };
 
-/// Builds over `prims`, reordering them into leaf order.
-BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const BuilderConfig& config);
+/// Builds over `prims` (made from `curves` by make_build_prims), reordering
+/// them into leaf order.
+BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const std::vector<Curve>& curves,
+                           const BuilderConfig& config);
 
 }  // namespace hb

@@ -1,24 +1,25 @@
-// The builder's view of one primitive (a curve or a B_θ segment): its own
-// control points, so bounds can be taken in any frame, its world box, and its
-// dominant direction.
+// The builder's view of one primitive (a curve or a B_θ segment): its world
+// box, its dominant direction and its reference. 48 bytes: the segment's
+// control points are not kept but taken from the curve when the builder needs
+// bounds in another frame (segment_bounds_in), which keeps the build's working
+// set a few times the finished structure.
 #pragma once
 
 #include <span>
 #include <vector>
 
 #include "core/curve/bezier.h"
-#include "core/curve/segment.h"
-
 #include "core/curve/curve_lanes.h"
+#include "core/curve/segment.h"
 
 namespace hb {
 
 struct BuildPrim {
-  Curve cp;        ///< the segment's control points (de Casteljau over its interval)
-  Box3f box;       ///< world bounds, padded (see pad_bounds)
-  Vec3f dir;       ///< unit c3 − c0 ((0,0,1) when degenerate)
+  Box3f box;       ///< world bounds, padded: segment_bounds_in(curve, ref, Frame{})
+  Vec3f dir;       ///< unit c3 − c0 of the segment ((0,0,1) when degenerate)
   SegmentRef ref;
 };
+static_assert(sizeof(BuildPrim) == 48);
 
 /// Grows a box by a few float ulps of its largest coordinate. The line pieces
 /// traversal tests are evaluated from the original control points, not from a
@@ -33,15 +34,37 @@ inline Box3f pad_bounds(Box3f b) {
   return b;
 }
 
-/// Padded bounds of a primitive in a frame: pad_bounds(bounds_in(p.cp, f)),
-/// the four control points transformed at once (curve_lanes.h). The products and sums
-/// are bounds_in's in its order; min and max over the points are order-free
-/// but for the sign of a zero, which the pad (a positive amount subtracted
-/// and added) removes, so both give the same bits (tests/core checks it).
-inline Box3f prim_bounds_in(const BuildPrim& p, const Frame& f) {
+/// The scalar definition of a segment's padded bounds in a frame: the curve's
+/// control points into the frame (Frame::to_local), the segment's points from
+/// them by its weights (segment.h, in blend_lanes' order), their box grown by
+/// their largest radius, padded. The segment lies in the hull of these points,
+/// so the box holds it (tests/core checks it against the curve itself).
+inline Box3f segment_bounds_in_scalar(const Curve& c, SegmentRef r, const Frame& f) {
+  Vec4f p[4];
+  for (int j = 0; j < 4; ++j) p[j] = Vec4f(f.to_local(c.cp[j].xyz()), c.cp[j].w);
+  Curve q{{p[0], p[1], p[2], p[3]}};
+  if (r.level() != 0) {
+    const auto& m = segment_weights(r);
+    for (int i = 0; i < 4; ++i) q.cp[i] = p[0] * m[0][i] + p[1] * m[1][i] + p[2] * m[2][i] + p[3] * m[3][i];
+  }
+  Box3f b;
+  for (const Vec4f& v : q.cp) b.extend(v.xyz());
+  float radius = max_radius(q);
+  return pad_bounds({b.lower - Vec3f(radius), b.upper + Vec3f(radius)});
+}
+
+/// segment_bounds_in_scalar with the four points at once (curve_lanes.h): the
+/// same products and sums in the same order; min and max are order-free but
+/// for the sign of a zero, which the pad (a positive amount subtracted and
+/// added) removes, so both give the same bits (tests/core checks it).
+inline Box3f segment_bounds_in(const Curve& curve, SegmentRef ref, const Frame& f) {
 #if defined(__SSE2__)
   // The points minus a zero origin: x − 0 is x, bit for bit.
-  const CurveLanes c = to_frame_lanes(p.cp, Vec3f(0.0f), f);
+  CurveLanes c = to_frame_lanes(curve, Vec3f(0.0f), f);
+  if (ref.level() != 0) {
+    const auto& m = segment_weights(ref);
+    c = {blend_lanes(c.x, m), blend_lanes(c.y, m), blend_lanes(c.z, m), blend_lanes(c.w, m)};
+  }
   __m128 lx = c.x, ly = c.y, lz = c.z, r = c.w;
   _MM_TRANSPOSE4_PS(lx, ly, lz, r);  // now one point (x, y, z, radius) per register
   const __m128 lo = _mm_min_ps(_mm_min_ps(lx, ly), _mm_min_ps(lz, r));
@@ -52,7 +75,7 @@ inline Box3f prim_bounds_in(const BuildPrim& p, const Frame& f) {
   const float radius = h[3];
   return pad_bounds({{l[0] - radius, l[1] - radius, l[2] - radius}, {h[0] + radius, h[1] + radius, h[2] + radius}});
 #else
-  return pad_bounds(bounds_in(p.cp, f));
+  return segment_bounds_in_scalar(curve, ref, f);
 #endif
 }
 

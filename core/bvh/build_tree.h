@@ -1,9 +1,13 @@
 // The builder's output, before any layout: 4-wide inner nodes whose children
 // are either inner nodes or leaves (runs of primitives), each child with its
-// world AABB and, where the builder chose oriented bounds, its OBB. A node
-// layout (node_writer.h) turns this into the arrays traversal reads.
+// world AABB and, where the builder chose oriented bounds, its OBB (kept
+// apart, for the oriented nodes only). A node layout (node_writer.h) turns
+// this into the arrays traversal reads.
 #pragma once
 
+#include <tbb/concurrent_vector.h>
+
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -23,17 +27,22 @@ struct BuildChild {
   uint32_t index = 0;  ///< inner: index of the BuildNode; leaf: first primitive
   uint32_t count = 0;  ///< primitives below this child
   Box3f aabb;          ///< world bounds of the child's primitives
-  OrientedBox obb;     ///< oriented bounds; meaningful when the parent is oriented
 };
 
 struct BuildNode {
   bool oriented = false;  ///< children's bounds are OBBs (else AABBs)
   uint8_t child_count = 0;
+  uint32_t obbs = 0;      ///< oriented: index of the children's OBBs in BuildTree::obbs
   BuildChild child[4];
 };
 
 struct BuildTree {
-  std::vector<BuildNode> nodes;     ///< nodes[root] is the root (when not a leaf)
+  /// Inner nodes in the order parallel subtree tasks made them, which depends
+  /// on scheduling; the tree they describe does not, and a layout numbers its
+  /// nodes depth first from the root. Elements never move as the list grows,
+  /// so tasks append to it in place (no per-subtree lists merged and copied).
+  tbb::concurrent_vector<BuildNode> nodes;
+  tbb::concurrent_vector<std::array<OrientedBox, 4>> obbs;  ///< the OBBs of oriented nodes' children
   std::vector<SegmentRef> prims;    ///< primitives in leaf order: a leaf is a range of this
   BuildChild root;                  ///< the whole scene as a child: an inner node or one leaf
 };

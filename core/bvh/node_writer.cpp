@@ -38,7 +38,7 @@ class Writer {
       float m[3][4];
       for (int i = 0; i < 4; ++i) {
         if (i < n.child_count) {
-          obb_to_unit_box(n.child[i].obb, m);
+          obb_to_unit_box(tree_.obbs[n.obbs][i], m);
         } else {  // empty slot: a box no ray reaches (it is also marked empty)
           for (auto& row : m) row[0] = row[1] = row[2] = 0.0f, row[3] = 2.0f;
         }

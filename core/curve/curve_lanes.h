@@ -2,7 +2,7 @@
 // per control point): what the ray-space transform of the leaf test and the
 // builder's bounds in a candidate frame share. Each lane performs
 // Frame::to_local(p − origin) in hb::dot's order, so the results are the
-// scalar transform's bits.
+// scalar transform's bits. blend_lanes then takes a segment's points from them.
 #pragma once
 
 #if defined(__SSE2__)
@@ -29,6 +29,15 @@ inline CurveLanes to_frame_lanes(const Curve& c, Vec3f origin, const Frame& f) {
                       _mm_mul_ps(_mm_set1_ps(v.z), qz));
   };
   return {dot(f.vx), dot(f.vy), dot(f.vz), pw};
+}
+
+/// One coordinate of a segment's four control points (a lane each) from the
+/// curve's by its weights (segment.h): Q_i = ((m0i P0 + m1i P1) + m2i P2) + m3i P3.
+inline __m128 blend_lanes(__m128 p, const float (&m)[4][4]) {
+  __m128 q = _mm_mul_ps(_mm_load_ps(m[0]), _mm_shuffle_ps(p, p, 0x00));
+  q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[1]), _mm_shuffle_ps(p, p, 0x55)));
+  q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[2]), _mm_shuffle_ps(p, p, 0xaa)));
+  return _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[3]), _mm_shuffle_ps(p, p, 0xff)));
 }
 
 }  // namespace hb

@@ -68,4 +68,32 @@ inline std::vector<SegmentRef> subdivide_curves(const std::vector<Curve>& curves
 /// The segment's own control points (de Casteljau over its interval).
 inline Curve segment_curve(const Curve& c, SegmentRef r) { return subcurve(c, r.u0(), r.u1()); }
 
+/// Control points of segment (s, δ) of a cubic as weights of the curve's
+/// (blossoming):
+/// Q_i = Σ_j m[j][i] P_j, for u ∈ [δ/2^s, (δ+1)/2^s]. Indexed by 2^s − 1 + δ.
+struct SegmentWeights {
+  static constexpr unsigned kCount = (2u << kMaxSubdivisionLevel) - 1;
+  alignas(16) float m[kCount][4][4]{};
+  constexpr SegmentWeights() {
+    for (unsigned s = 0; s <= unsigned(kMaxSubdivisionLevel); ++s)
+      for (unsigned d = 0; d < (1u << s); ++d) {
+        const double u0 = double(d) / double(1u << s), u1 = double(d + 1) / double(1u << s);
+        for (unsigned i = 0; i < 4; ++i) {
+          // Blossom b(t1, t2, t3) with 3 − i copies of u0 and i of u1, by de
+          // Casteljau on the basis: w[j] is P_j's weight.
+          const double t[3] = {i > 0 ? u1 : u0, i > 1 ? u1 : u0, i > 2 ? u1 : u0};
+          double w[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};  // w[k][j]
+          for (unsigned level = 0; level < 3; ++level)
+            for (unsigned k = 0; k + level < 3; ++k)
+              for (unsigned j = 0; j < 4; ++j) w[k][j] = (1 - t[level]) * w[k][j] + t[level] * w[k + 1][j];
+          for (unsigned j = 0; j < 4; ++j) m[(1u << s) - 1 + d][j][i] = float(w[0][j]);
+        }
+      }
+  }
+};
+inline constexpr SegmentWeights kSegmentWeights{};
+
+/// The weights of segment r (level 0: the identity).
+inline const float (&segment_weights(SegmentRef r))[4][4] { return kSegmentWeights.m[(1u << r.level()) - 1 + r.offset()]; }
+
 }  // namespace hb

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/curve/curve_lanes.h"
 #include "core/curve/segment.h"
 #include "core/intersect/line_pieces.h"
 
@@ -27,30 +28,6 @@
 
 namespace hb {
 
-/// Control points of segment (s, δ) of a cubic as weights of the curve's:
-/// Q_i = Σ_j m[j][i] P_j, for u ∈ [δ/2^s, (δ+1)/2^s]. Indexed by 2^s − 1 + δ.
-struct SegmentHullWeights {
-  static constexpr unsigned kCount = (2u << kMaxSubdivisionLevel) - 1;
-  alignas(16) float m[kCount][4][4]{};
-  constexpr SegmentHullWeights() {
-    for (unsigned s = 0; s <= unsigned(kMaxSubdivisionLevel); ++s)
-      for (unsigned d = 0; d < (1u << s); ++d) {
-        const double u0 = double(d) / double(1u << s), u1 = double(d + 1) / double(1u << s);
-        for (unsigned i = 0; i < 4; ++i) {
-          // Blossom b(t1, t2, t3) with 3 − i copies of u0 and i of u1, by de
-          // Casteljau on the basis: w[j] is P_j's weight.
-          const double t[3] = {i > 0 ? u1 : u0, i > 1 ? u1 : u0, i > 2 ? u1 : u0};
-          double w[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};  // w[k][j]
-          for (unsigned level = 0; level < 3; ++level)
-            for (unsigned k = 0; k + level < 3; ++k)
-              for (unsigned j = 0; j < 4; ++j) w[k][j] = (1 - t[level]) * w[k][j] + t[level] * w[k + 1][j];
-          for (unsigned j = 0; j < 4; ++j) m[(1u << s) - 1 + d][j][i] = float(w[0][j]);
-        }
-      }
-  }
-};
-inline constexpr SegmentHullWeights kSegmentHullWeights{};
-
 /// Whether segment `seg` of the curve `rc` (in ray space) may be hit closer
 /// than tfar. False only when no piece can be.
 [[gnu::always_inline]] inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
@@ -58,16 +35,10 @@ inline constexpr SegmentHullWeights kSegmentHullWeights{};
 #if defined(__SSE4_1__)
   __m128 x = _mm_load_ps(rc.x), y = _mm_load_ps(rc.y), z = _mm_load_ps(rc.z), w = _mm_load_ps(rc.w);
   if (seg.level() != 0) {
-    const auto& m = kSegmentHullWeights.m[(1u << seg.level()) - 1 + seg.offset()];
-    auto apply = [&](__m128 p) {
-      __m128 q = _mm_mul_ps(_mm_load_ps(m[0]), _mm_shuffle_ps(p, p, 0x00));
-      q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[1]), _mm_shuffle_ps(p, p, 0x55)));
-      q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[2]), _mm_shuffle_ps(p, p, 0xaa)));
-      return _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[3]), _mm_shuffle_ps(p, p, 0xff)));
-    };
+    const auto& m = segment_weights(seg);
     // Across the ray only: depth and radius keep the whole curve's range,
     // which holds the segment's (its control points are convex combinations).
-    x = apply(x), y = apply(y);
+    x = blend_lanes(x, m), y = blend_lanes(y, m);
   }
   // Lanes become (x, y, z, w) of each control point; min and max over them.
   _MM_TRANSPOSE4_PS(x, y, z, w);
@@ -82,7 +53,7 @@ inline constexpr SegmentHullWeights kSegmentHullWeights{};
 #else
   RayCurve q = rc;
   if (seg.level() != 0) {
-    const auto& m = kSegmentHullWeights.m[(1u << seg.level()) - 1 + seg.offset()];
+    const auto& m = segment_weights(seg);
     for (int i = 0; i < 4; ++i) {
       q.x[i] = m[0][i] * rc.x[0] + m[1][i] * rc.x[1] + m[2][i] * rc.x[2] + m[3][i] * rc.x[3];
       q.y[i] = m[0][i] * rc.y[0] + m[1][i] * rc.y[1] + m[2][i] * rc.y[2] + m[3][i] * rc.y[3];

@@ -17,7 +17,7 @@ TEST(SegmentCull, HullWeightsGiveTheSegmentsOwnControlPoints) {
   Curve c = test::random_curve(rng);
   for (unsigned s = 0; s <= unsigned(kMaxSubdivisionLevel); ++s)
     for (unsigned d = 0; d < (1u << s); ++d) {
-      const auto& m = kSegmentHullWeights.m[(1u << s) - 1 + d];
+      const auto& m = kSegmentWeights.m[(1u << s) - 1 + d];
       Curve sub;
       for (int i = 0; i < 4; ++i) sub.cp[i] = c.cp[0] * m[0][i] + c.cp[1] * m[1][i] + c.cp[2] * m[2][i] + c.cp[3] * m[3][i];
       for (float v : {0.0f, 0.3f, 0.5f, 1.0f}) {
