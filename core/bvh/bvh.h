@@ -1,6 +1,8 @@
 // A finished hierarchy as traversal reads it: one array per node layout, the
-// leaf array of segment references and the original curves. Its memory
-// figures are the sizes of exactly these arrays.
+// leaf array of segment references and its own copy of the curves, stored in
+// the order the leaves first reach them (so a leaf's curves lie together in
+// memory) with each one's index in the model. Its memory figures are the sizes
+// of exactly these arrays.
 #pragma once
 
 #include <cstdint>
@@ -19,7 +21,7 @@ struct MemoryBytes {
   uint64_t quant = 0;   ///< QuantNode4 array
   uint64_t obb = 0;     ///< OBBNode4 array
   uint64_t leaf = 0;    ///< SegmentRef array (the leaves)
-  uint64_t curves = 0;  ///< original curves, 64 B each
+  uint64_t curves = 0;  ///< the curves, 64 B each, and their model indices, 4 B each
   /// A hierarchy whose split by node type is not known (Embree's): all of it
   /// here, the four node categories above left at 0. Ours keep this 0.
   uint64_t bvh_unsplit = 0;
@@ -30,8 +32,11 @@ struct Bvh {
   std::vector<AABBNode4> aabb_nodes;
   std::vector<OBBNode4> obb_nodes;
   std::vector<QuantNode4> quant_nodes;
-  std::vector<SegmentRef> leaf_refs;
+  std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
   std::shared_ptr<const std::vector<Curve>> curves;
+  /// curve_ids[i]: the model's index of curves[i], which hits report. Empty
+  /// when `curves` is the model's own array in its own order.
+  std::vector<uint32_t> curve_ids;
   NodeRef root;
   Box3f root_box;        ///< world bounds of everything (the root's own box)
   unsigned levels = 3;   ///< L: a curve is tested as 2^L line pieces
@@ -42,11 +47,13 @@ struct Bvh {
     m.quant = quant_nodes.size() * sizeof(QuantNode4);
     m.obb = obb_nodes.size() * sizeof(OBBNode4);
     m.leaf = leaf_refs.size() * sizeof(SegmentRef);
-    m.curves = curves ? curves->size() * sizeof(Curve) : 0;
+    m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;
   }
-  /// FNV-1a over the node arrays, the leaf array and the root reference: the
-  /// same hash means the same tree, byte for byte.
+  /// The model's index of curve i of `curves`.
+  uint32_t model_curve(uint32_t i) const { return curve_ids.empty() ? i : curve_ids[i]; }
+  /// FNV-1a over the node arrays, the leaf array, the curve order and the root
+  /// reference: the same hash means the same tree, byte for byte.
   uint64_t hash() const;
 };
 

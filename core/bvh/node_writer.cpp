@@ -104,6 +104,29 @@ class Writer {
   }
 };
 
+/// Replaces bvh.curves by a copy in the order the leaves first reach each
+/// curve and points the leaf references at it: a leaf's curves, and those of
+/// leaves near it in the tree, then lie together in memory. Every curve has at
+/// least one segment, so the copy holds all of them.
+void store_curves_in_leaf_order(Bvh& bvh) {
+  const std::vector<Curve>& model = *bvh.curves;
+  constexpr uint32_t kUnplaced = ~0u;
+  std::vector<uint32_t> place(model.size(), kUnplaced);
+  auto copy = std::make_shared<std::vector<Curve>>();
+  copy->reserve(model.size());
+  bvh.curve_ids.reserve(model.size());
+  for (SegmentRef& r : bvh.leaf_refs) {
+    const uint64_t c = r.curve();
+    if (place[c] == kUnplaced) {
+      place[c] = uint32_t(copy->size());
+      copy->push_back(model[c]);
+      bvh.curve_ids.push_back(uint32_t(c));
+    }
+    r = r.with_curve(place[c]);
+  }
+  bvh.curves = std::move(copy);
+}
+
 }  // namespace
 
 Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
@@ -121,6 +144,7 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   bvh.obb_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
+  if (layout.curves_in_leaf_order) store_curves_in_leaf_order(bvh);
   return bvh;
 }
 

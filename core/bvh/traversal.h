@@ -71,6 +71,8 @@ struct Found {
 inline constexpr int kTraversalStackSize = 256;
 
 /// Closest hit of one ray. `hit` comes in as the best so far (usually none).
+/// Hits name the model's curve (Bvh::model_curve), which also breaks ties as
+/// brute force does.
 /// Simd selects the SSE node tests and the AVX piece test, which give the
 /// scalar reference's hits bit for bit (tests/variants checks it).
 ///
@@ -143,8 +145,9 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
           const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
           if (!segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) continue;
-          unsigned pieces = Simd ? intersect_segment_simd(r, rc, refs[k], bvh.levels, hit)
-                                 : intersect_segment(r, rc, refs[k], bvh.levels, hit);
+          const SegmentRef seg = refs[k].with_curve(bvh.model_curve(uint32_t(refs[k].curve())));
+          unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
+                                 : intersect_segment(r, rc, seg, bvh.levels, hit);
           if constexpr (Count) counters.piece_tests += pieces;
         }
         break;

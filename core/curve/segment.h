@@ -33,6 +33,8 @@ struct SegmentRef {
   constexpr uint64_t curve() const { return bits >> 5; }
   constexpr unsigned level() const { return unsigned(bits >> 3) & 3u; }
   constexpr unsigned offset() const { return unsigned(bits) & 7u; }
+  /// The same segment of another curve index.
+  constexpr SegmentRef with_curve(uint64_t curve) const { return SegmentRef{(curve << 5) | (bits & 31u)}; }
   constexpr float u0() const { return float(offset()) / float(1u << level()); }
   constexpr float u1() const { return float(offset() + 1) / float(1u << level()); }
   friend constexpr bool operator==(SegmentRef a, SegmentRef b) { return a.bits == b.bits; }

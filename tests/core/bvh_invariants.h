@@ -14,7 +14,7 @@
 namespace hb::test {
 
 struct InvariantReport {
-  std::vector<uint64_t> leaf_prims;  ///< every SegmentRef.bits found in leaves
+  std::vector<uint64_t> leaf_prims;  ///< every SegmentRef.bits found in leaves, with the model's curve index
   std::vector<std::string> errors;
 };
 
@@ -97,7 +97,10 @@ class BvhChecker {
         return;
       case NodeType::leaf:
         if (ref.leaf_count() > leaf_size_) fail("leaf of " + std::to_string(ref.leaf_count()) + " primitives");
-        for (unsigned k = 0; k < ref.leaf_count(); ++k) rep_.leaf_prims.push_back(bvh_.leaf_refs[ref.leaf_first() + k].bits);
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) {
+          const SegmentRef r = bvh_.leaf_refs[ref.leaf_first() + k];
+          rep_.leaf_prims.push_back(r.with_curve(bvh_.model_curve(uint32_t(r.curve()))).bits);
+        }
         return;
       case NodeType::aabb: {
         if (quantized_ && !parent_obb) fail("full-precision AABB node under an AABB parent in a quantized layout");

@@ -133,7 +133,24 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * 224);
     EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
     EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8);
-    EXPECT_EQ(r.memory.curves, s.curves->size() * 64);
+    EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
+    // The curves in leaf order: a permutation of the model's, first reached in
+    // leaf order.
+    ASSERT_EQ(b.curves->size(), s.curves->size());
+    ASSERT_EQ(b.curve_ids.size(), s.curves->size());
+    std::vector<bool> seen(s.curves->size(), false);
+    for (size_t i = 0; i < b.curve_ids.size(); ++i) {
+      ASSERT_LT(b.curve_ids[i], s.curves->size());
+      EXPECT_FALSE(seen[b.curve_ids[i]]) << "curve " << b.curve_ids[i] << " stored twice";
+      seen[b.curve_ids[i]] = true;
+      EXPECT_EQ((*b.curves)[i].cp[0], (*s.curves)[b.curve_ids[i]].cp[0]);
+      EXPECT_EQ((*b.curves)[i].cp[3], (*s.curves)[b.curve_ids[i]].cp[3]);
+    }
+    uint64_t next = 0;
+    for (SegmentRef ref : b.leaf_refs) {
+      ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
+      if (ref.curve() == next) ++next;
+    }
     EXPECT_EQ(r.memory.total(), r.memory.aabb + r.memory.obb + r.memory.quant + r.memory.leaf + r.memory.curves);
     EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
     EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size());
