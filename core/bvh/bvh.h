@@ -34,8 +34,7 @@ struct Bvh {
   std::vector<QuantNode4> quant_nodes;
   std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
   std::shared_ptr<const std::vector<Curve>> curves;
-  /// curve_ids[i]: the model's index of curves[i], which hits report. Empty
-  /// when `curves` is the model's own array in its own order.
+  /// curve_ids[i]: the model's index of curves[i], which hits report.
   std::vector<uint32_t> curve_ids;
   NodeRef root;
   Box3f root_box;        ///< world bounds of everything (the root's own box)
@@ -51,7 +50,7 @@ struct Bvh {
     return m;
   }
   /// The model's index of curve i of `curves`.
-  uint32_t model_curve(uint32_t i) const { return curve_ids.empty() ? i : curve_ids[i]; }
+  uint32_t model_curve(uint32_t i) const { return curve_ids[i]; }
   /// FNV-1a over the node arrays, the leaf array, the curve order and the root
   /// reference: the same hash means the same tree, byte for byte.
   uint64_t hash() const;

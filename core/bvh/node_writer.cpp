@@ -144,7 +144,7 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   bvh.obb_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
-  if (layout.curves_in_leaf_order) store_curves_in_leaf_order(bvh);
+  store_curves_in_leaf_order(bvh);
   return bvh;
 }
 

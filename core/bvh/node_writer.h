@@ -12,13 +12,11 @@ namespace hb {
 struct LayoutConfig {
   /// Store AABB nodes whose parent is an AABB node as QuantNode4 (Algorithm 2).
   bool quantize = false;
-  /// Copy the curves in the order the leaves first reach them (Bvh::curve_ids
-  /// keeps their model indices); otherwise share the model's array.
-  bool curves_in_leaf_order = true;
 };
 
 /// Writes the nodes depth first from the root, children in order, so the
-/// arrays depend only on the tree.
+/// arrays depend only on the tree; then the curves, copied in the order the
+/// leaves first reach them (Bvh::curve_ids keeps their model indices).
 Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
                 const LayoutConfig& layout);
 
