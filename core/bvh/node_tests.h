@@ -45,18 +45,24 @@ inline bool slab_box(const RayPrecomp& r, const Box3f& b, float tfar, float& ent
               entry);
 }
 
-inline int live_children(const NodeRef (&child)[4]) {
-  return int(!child[0].is_empty()) | int(!child[1].is_empty()) << 1 | int(!child[2].is_empty()) << 2 |
-         int(!child[3].is_empty()) << 3;
+#if defined(__AVX2__)
+/// Bit i set when child i is not empty: the four references' type fields
+/// compared at once (the SIMD node tests' mask; the scalar tests ask
+/// is_empty per child).
+[[gnu::always_inline]] inline int live_children(const NodeRef (&child)[4]) {
+  static_assert(sizeof(NodeRef) == 8);
+  const __m256i refs = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(child));
+  const __m256i type = _mm256_and_si256(refs, _mm256_set1_epi64x(7));
+  const __m256i empty = _mm256_cmpeq_epi64(type, _mm256_set1_epi64x(int64_t(NodeType::empty)));
+  return ~_mm256_movemask_pd(_mm256_castsi256_pd(empty)) & 15;
 }
 
-#if defined(__AVX2__)
 // std::min(a, b) = b < a ? b : a = _mm_min_ps(b, a); std::max(a, b) = _mm_max_ps(b, a).
 inline __m128 smin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }
 inline __m128 smax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
 
 /// detail::slab in four lanes; returns the lanes that pass.
-inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m128 t1z, float tnear, float tfar,
+[[gnu::always_inline]] inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m128 t1z, float tnear, float tfar,
                  float* entry) {
   __m128 lo = smax(smax(_mm_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
   __m128 hi = smin(smin(_mm_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
@@ -66,7 +72,7 @@ inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m
 }
 
 /// Slab distances of four boxes given their bounds per axis.
-inline int slab_boxes4(const RayPrecomp& r, __m128 lx, __m128 ux, __m128 ly, __m128 uy, __m128 lz, __m128 uz,
+[[gnu::always_inline]] inline int slab_boxes4(const RayPrecomp& r, __m128 lx, __m128 ux, __m128 ly, __m128 uy, __m128 lz, __m128 uz,
                        float tfar, float* entry) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
   const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y), iz = _mm_set1_ps(r.inv_dir.z);

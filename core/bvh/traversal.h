@@ -70,26 +70,24 @@ struct Found {
 
 inline constexpr int kTraversalStackSize = 256;
 
-/// Closest hit of one ray. `hit` comes in as the best so far (usually none).
-/// Hits name the model's curve (Bvh::model_curve), which also breaks ties as
-/// brute force does.
-/// Simd selects the SSE node tests and the AVX piece test, which give the
-/// scalar reference's hits bit for bit (tests/variants checks it).
-///
-/// The loop descends into the nearest child directly and pushes the others
-/// far to near. A stack entry is 16 bytes; the box a quantized node needs as
-/// its frame goes to a parallel array, written only for quantized children.
-template <bool Count, bool Simd = true>
-void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
-  using detail::StackEntry;
+namespace detail {
+
+/// The loop of traverse(), for hierarchies with (Quant) or without quantized
+/// nodes: only the former keep frames, so the others skip the type checks
+/// for them. It descends into the nearest child directly and pushes the
+/// others far to near. A stack entry is 16 bytes; the box a quantized node
+/// needs as its frame goes to a parallel array, written only for quantized
+/// children.
+template <bool Count, bool Simd, bool Quant>
+void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
   const Curve* curves = bvh.curves->data();
-  detail::RawArray<StackEntry, kTraversalStackSize> stack;
-  detail::RawArray<Box3f, kTraversalStackSize> frames;
+  RawArray<StackEntry, kTraversalStackSize> stack;
+  RawArray<Box3f, kTraversalStackSize> frames;
   int sp = 0;
   NodeRef ref = bvh.root;
   Box3f frame = bvh.root_box;  // valid while ref is a quantized node
-  detail::Found f;
+  Found f;
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
     f.n = 0;
@@ -102,7 +100,7 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          if (n.child[i].type() == NodeType::quant) f.box[f.n] = n.box(i);
+          if (Quant && n.child[i].type() == NodeType::quant) f.box[f.n] = n.box(i);
           ++f.n;
         }
         break;
@@ -162,11 +160,11 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
         for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
       for (int i = f.n - 1; i > 0; --i) {
         const int c = order[i];
-        if (f.ref[c].type() == NodeType::quant) frames.put(sp, f.box[c]);
+        if (Quant && f.ref[c].type() == NodeType::quant) frames.put(sp, f.box[c]);
         stack.put(sp++, {f.ref[c], f.entry[c]});
       }
       ref = f.ref[order[0]];
-      if (ref.type() == NodeType::quant) frame = f.box[order[0]];
+      if (Quant && ref.type() == NodeType::quant) frame = f.box[order[0]];
       continue;
     }
     // Pop the next node the ray can still reach before its closest hit.
@@ -176,8 +174,23 @@ void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& 
       if (e.entry <= std::min(r.ray.tfar, hit.t)) break;
     }
     ref = stack[sp].ref;
-    if (ref.type() == NodeType::quant) frame = frames[sp];
+    if (Quant && ref.type() == NodeType::quant) frame = frames[sp];
   }
+}
+
+}  // namespace detail
+
+/// Closest hit of one ray. `hit` comes in as the best so far (usually none).
+/// Hits name the model's curve (Bvh::model_curve), which also breaks ties as
+/// brute force does.
+/// Simd selects the SSE node tests and the AVX piece test, which give the
+/// scalar reference's hits bit for bit (tests/variants checks it).
+template <bool Count, bool Simd = true>
+void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
+  if (bvh.quant_nodes.empty())
+    detail::traverse_layout<Count, Simd, false>(bvh, r, hit, counters);
+  else
+    detail::traverse_layout<Count, Simd, true>(bvh, r, hit, counters);
 }
 
 }  // namespace hb

@@ -17,7 +17,7 @@ struct CurveLanes {
   __m128 w;        ///< their radii
 };
 
-inline CurveLanes to_frame_lanes(const Curve& c, Vec3f origin, const Frame& f) {
+[[gnu::always_inline]] inline CurveLanes to_frame_lanes(const Curve& c, Vec3f origin, const Frame& f) {
   __m128 px = _mm_loadu_ps(&c.cp[0].x), py = _mm_loadu_ps(&c.cp[1].x);
   __m128 pz = _mm_loadu_ps(&c.cp[2].x), pw = _mm_loadu_ps(&c.cp[3].x);
   _MM_TRANSPOSE4_PS(px, py, pz, pw);  // now x, y, z and w of the four points
@@ -33,7 +33,7 @@ inline CurveLanes to_frame_lanes(const Curve& c, Vec3f origin, const Frame& f) {
 
 /// One coordinate of a segment's four control points (a lane each) from the
 /// curve's by its weights (segment.h): Q_i = ((m0i P0 + m1i P1) + m2i P2) + m3i P3.
-inline __m128 blend_lanes(__m128 p, const float (&m)[4][4]) {
+[[gnu::always_inline]] inline __m128 blend_lanes(__m128 p, const float (&m)[4][4]) {
   __m128 q = _mm_mul_ps(_mm_load_ps(m[0]), _mm_shuffle_ps(p, p, 0x00));
   q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[1]), _mm_shuffle_ps(p, p, 0x55)));
   q = _mm_add_ps(q, _mm_mul_ps(_mm_load_ps(m[2]), _mm_shuffle_ps(p, p, 0xaa)));

@@ -28,19 +28,57 @@
 
 namespace hb {
 
+inline constexpr float kCullMargin = 1e-5f;
+
+namespace detail {
+/// The cull's decision from the ranges of x, y, z and w over the control
+/// points (lo l, hi h, magnitude a). The margin follows the magnitudes the
+/// piece test rounds at: the curve's coordinates across the ray, and its depth.
+[[gnu::always_inline]] inline bool cull_ranges(const RayPrecomp& r, const float* l, const float* h, const float* a,
+                                               float tfar) {
+  const float ext = h[3] + kCullMargin * (std::max(a[1], a[0]) + a[3]);
+  if (l[0] > ext || h[0] < -ext || l[1] > ext || h[1] < -ext) return false;
+  const float zm = kCullMargin * a[2];
+  return (h[2] + zm) * r.inv_dir_len >= r.ray.tnear && (l[2] - zm) * r.inv_dir_len <= tfar;
+}
+}  // namespace detail
+
 /// Whether segment `seg` of the curve `rc` (in ray space) may be hit closer
-/// than tfar. False only when no piece can be.
+/// than tfar. False only when no piece can be. The reference definition;
+/// segment_may_hit decides the same with SSE.
+inline bool segment_may_hit_scalar(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
+  RayCurve q = rc;
+  if (seg.level() != 0) {
+    // Across the ray only: depth and radius keep the whole curve's range,
+    // which holds the segment's (its control points are convex combinations).
+    const auto& m = segment_weights(seg);
+    for (int i = 0; i < 4; ++i) {
+      q.x[i] = ((m[0][i] * rc.x[0] + m[1][i] * rc.x[1]) + m[2][i] * rc.x[2]) + m[3][i] * rc.x[3];
+      q.y[i] = ((m[0][i] * rc.y[0] + m[1][i] * rc.y[1]) + m[2][i] * rc.y[2]) + m[3][i] * rc.y[3];
+    }
+  }
+  float l[4], h[4], a[4];
+  // In the order of the SSE min/max tree over the pairs (0, 1) and (2, 3).
+  auto range = [&](const float* v, int k) {
+    l[k] = std::min(std::min(v[3], v[2]), std::min(v[1], v[0]));
+    h[k] = std::max(std::max(v[3], v[2]), std::max(v[1], v[0]));
+    a[k] = std::max(std::abs(h[k]), std::abs(l[k]));
+  };
+  range(q.x, 0), range(q.y, 1), range(q.z, 2), range(q.w, 3);
+  return detail::cull_ranges(r, l, h, a, tfar);
+}
+
+/// segment_may_hit_scalar with the four control points in SSE lanes: the
+/// same operations per value, so the same decision (tests/core checks it).
 [[gnu::always_inline]] inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
-  constexpr float kMargin = 1e-5f;
 #if defined(__SSE4_1__)
   __m128 x = _mm_load_ps(rc.x), y = _mm_load_ps(rc.y), z = _mm_load_ps(rc.z), w = _mm_load_ps(rc.w);
   if (seg.level() != 0) {
     const auto& m = segment_weights(seg);
-    // Across the ray only: depth and radius keep the whole curve's range,
-    // which holds the segment's (its control points are convex combinations).
     x = blend_lanes(x, m), y = blend_lanes(y, m);
   }
   // Lanes become (x, y, z, w) of each control point; min and max over them.
+  // std::min(a, b) is _mm_min_ps(b, a), likewise max.
   _MM_TRANSPOSE4_PS(x, y, z, w);
   const __m128 lo = _mm_min_ps(_mm_min_ps(x, y), _mm_min_ps(z, w));
   const __m128 hi = _mm_max_ps(_mm_max_ps(x, y), _mm_max_ps(z, w));
@@ -50,29 +88,10 @@ namespace hb {
   _mm_store_ps(l, lo);
   _mm_store_ps(h, hi);
   _mm_store_ps(a, mag);
+  return detail::cull_ranges(r, l, h, a, tfar);  // scalar: it mostly stops at the first comparison
 #else
-  RayCurve q = rc;
-  if (seg.level() != 0) {
-    const auto& m = segment_weights(seg);
-    for (int i = 0; i < 4; ++i) {
-      q.x[i] = m[0][i] * rc.x[0] + m[1][i] * rc.x[1] + m[2][i] * rc.x[2] + m[3][i] * rc.x[3];
-      q.y[i] = m[0][i] * rc.y[0] + m[1][i] * rc.y[1] + m[2][i] * rc.y[2] + m[3][i] * rc.y[3];
-    }
-  }
-  float l[4], h[4], a[4];
-  auto range = [&](const float* v, int k) {
-    l[k] = std::min({v[0], v[1], v[2], v[3]});
-    h[k] = std::max({v[0], v[1], v[2], v[3]});
-    a[k] = std::max(std::abs(l[k]), std::abs(h[k]));
-  };
-  range(q.x, 0), range(q.y, 1), range(q.z, 2), range(q.w, 3);
+  return segment_may_hit_scalar(r, rc, seg, tfar);
 #endif
-  // The margin follows the magnitudes the piece test rounds at: the curve's
-  // coordinates across the ray, and its depth.
-  const float ext = h[3] + kMargin * (std::max(a[0], a[1]) + a[3]);
-  if (l[0] > ext || h[0] < -ext || l[1] > ext || h[1] < -ext) return false;
-  const float zm = kMargin * a[2];
-  return (h[2] + zm) * r.inv_dir_len >= r.ray.tnear && (l[2] - zm) * r.inv_dir_len <= tfar;
 }
 
 }  // namespace hb

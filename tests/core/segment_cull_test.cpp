@@ -64,5 +64,31 @@ TEST(SegmentCull, NeverDropsASegmentThePiecesHitAndDropsMostMisses) {
   EXPECT_GT(culled, misses / 2) << "the cull should drop most misses of rays aimed near the curve";
 }
 
+
+TEST(SegmentCull, SseDecidesAsTheScalarDefinition) {
+  // Rays aimed at, near and past random curves, with tfar cutting through
+  // them, so that both answers and the boundary between them occur.
+  Rng rng(13);
+  size_t kept = 0, culled = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Curve c = test::random_curve(rng);
+    Vec3f target = eval(c, rng.uniform(0, 1)).xyz() + test::random_vec(rng, -0.3f, 0.3f);
+    Vec3f org = test::random_vec(rng, -4, 4);
+    RayPrecomp r(Ray{org, target - org, trial % 3 == 0 ? rng.uniform(0.0f, 1.0f) : 0.0f,
+                     std::numeric_limits<float>::infinity()});
+    RayCurve rc = to_ray_space(r, c);
+    const float tfar = trial % 2 ? rng.uniform(0.5f, 1.5f) : std::numeric_limits<float>::infinity();
+    for (unsigned s = 0; s <= unsigned(kMaxSubdivisionLevel); ++s)
+      for (unsigned d = 0; d < (1u << s); ++d) {
+        SegmentRef seg = SegmentRef::make(0, s, d);
+        const bool may = segment_may_hit_scalar(r, rc, seg, tfar);
+        ASSERT_EQ(segment_may_hit(r, rc, seg, tfar), may) << "trial " << trial << " s " << s << " δ " << d;
+        (may ? kept : culled) += 1;
+      }
+  }
+  EXPECT_GT(kept, 10000u);
+  EXPECT_GT(culled, 10000u);
+}
+
 }  // namespace
 }  // namespace hb
