@@ -3,6 +3,8 @@
 1. Quant(Bθ) at its best θ reaches >= 1.3x embree's MRPS on curly and fur, both ray kinds, with
    mem_total no larger than embree's (the best θ among those that satisfy the memory bound).
 2. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind.
+   In 1 and 2 every row of the variant counts, whatever its label: a run may hold it at several
+   leaf sizes (variants[].leaf_size), and the best configuration is named with its leaf size.
 3. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
    primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
    same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
@@ -33,6 +35,21 @@ def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str) -> pd.DataF
     return sel
 
 
+def _family(runs_t: pd.DataFrame, model: str, base: str, kind: str) -> pd.DataFrame:
+    """The rows of `base` under any label (base_variant), e.g. at other leaf sizes."""
+    sel = runs_t[(runs_t["model"] == model) & (runs_t["base_variant"] == base) & (runs_t["ray_kind"] == kind)]
+    if sel.empty:
+        raise Missing(f"no {kind} rows of {base} on {model}")
+    return sel
+
+
+def _name(row: pd.Series) -> str:
+    """The row's label, with its leaf size when it is not the plain variant."""
+    if row["variant"] == row["base_variant"]:
+        return row["variant"]
+    return f"{row['variant']} (leaf size {int(row['leaf_size'])})"
+
+
 def _verdict(ok: bool | None) -> str:
     return "CANNOT JUDGE" if ok is None else ("PASS" if ok else "FAIL")
 
@@ -43,7 +60,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                q = _mrps(runs_t, m, QUANT_BT, kind)
+                q = _family(runs_t, m, QUANT_BT, kind)
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
@@ -54,7 +71,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
             best = fits.loc[fits["mrps"].idxmax()]
             r = best["mrps"] / e["mrps"]
             out.append((r >= QUANT_OVER_EMBREE,
-                        f"{m} {kind}: {QUANT_BT} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
+                        f"{m} {kind}: {_name(best)} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
                         f"({best['mem_total'] / 1e6:.2f} MB) vs embree {e['mrps']:.2f} MRPS "
                         f"({e['mem_total'] / 1e6:.2f} MB): {r:.2f}x (target {QUANT_OVER_EMBREE}x)"))
     return out
@@ -66,12 +83,13 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                w = _mrps(runs_t, m, WOOP_B, kind).iloc[0]
+                ws = _family(runs_t, m, WOOP_B, kind)
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
+            w = ws.loc[ws["mrps"].idxmax()]
             r = w["mrps"] / e["mrps"]
-            out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {WOOP_B} {w['mrps']:.2f} vs embree {e['mrps']:.2f} "
+            out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} vs embree {e['mrps']:.2f} "
                                               f"MRPS: {r:.2f}x (target {WOOP_OVER_EMBREE}x)"))
     return out
 

@@ -23,3 +23,25 @@ def test_a_faster_quant_passes(tmp_path):
     fast = replace(SPEC["quant-bt"], coh=Line(30, -100), incoh=Line(15, -50))
     text = bench.report(load(synthetic.write(tmp_path / "run", overrides={"quant-bt": fast})))
     assert "## PASS: 1." in text, text
+
+
+def test_the_best_leaf_size_of_a_variant_counts(tmp_path):
+    # The same run with quant-bt and woop-b also at leaf size 1, labelled apart: twice as fast,
+    # quant-bt at 1.2x the memory. The best fitting configuration is reported with its leaf size.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    extra = rows[rows["variant"].isin(["quant-bt", "woop-b"])].copy()
+    extra["variant"] = extra["variant"] + "-1"
+    extra["leaf_size"] = 1
+    extra["mrps"] *= 2
+    extra["seconds"] /= 2
+    quant = extra["base_variant"] == "quant-bt"
+    extra.loc[quant, "mem_total"] = (extra.loc[quant, "mem_total"] * 1.2).round()
+    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    # θ 0.08 at leaf size 1 is 58 x 1.2 = 69.6 MB, within embree's 90 MB; 0.06 is 93.6 MB, not.
+    assert "curly-t coherent: quant-bt-1 (leaf size 1) θ=0.08" in text, text
+    assert "woop-b-1 (leaf size 1) 18.00 vs embree 12.00 MRPS: 1.50x" in text
+    assert "## PASS: 2." in text
+

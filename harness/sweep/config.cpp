@@ -41,6 +41,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"models[].generate", "seed", "integer", "1", "seed of the generator"},
       {"variants[]", "name", "string", "", "registry name (`hairbench variants`)"},
       {"variants[]", "label", "string", "null", "the `variant` column (default: name); needed to run one variant twice with different options"},
+      {"variants[]", "leaf_size", "integer", "null", "most primitives per BVH leaf for this variant (1-16; default: the sweep's leaf_size)"},
       {"rays", "coherent", "object or null", "{}", "primary rays of the model's camera in 8×8 tiles; null = not run"},
       {"rays", "incoherent", "object or null", "{}", "one secondary ray per primary hit, uniform directions; null = not run"},
       {"rays.coherent", "width", "integer", "1024", "image width in pixels"},
@@ -227,6 +228,10 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
   v.label = s.string("label");
   if (v.label.empty()) v.label = v.name;
   s.as_run["label"] = v.label;
+  if (json ls = s.get("leaf_size"); !ls.is_null()) {
+    v.leaf_size = ls.get<unsigned>();
+    if (v.leaf_size < 1 || v.leaf_size > 16) s.fail(s.at("leaf_size"), "must be 1-16");
+  }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
     bool ok = o.type == "bool" ? value.is_boolean() : value.is_string();
@@ -307,6 +312,11 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
   c.levels = unsigned(top.integer("levels"));
   c.leaf_size = unsigned(top.integer("leaf_size"));
   if (c.leaf_size < 1 || c.leaf_size > 16) top.fail("leaf_size", "must be 1-16");
+  for (size_t i = 0; i < c.variants.size(); ++i)
+    if (c.variants[i].leaf_size == 0) {
+      c.variants[i].leaf_size = c.leaf_size;
+      top.as_run["variants"][i]["leaf_size"] = c.leaf_size;
+    }
   c.seed = top.integer("seed");
   c.reference = top.string("reference");
   if (c.reference.empty()) c.reference = c.variants.front().label;

@@ -51,6 +51,7 @@ struct VariantConfig {
   std::string label;  ///< the `variant` column (default: name)
   std::string name;   ///< registry name
   nlohmann::json options = nlohmann::json::object();  ///< every declared option, defaults filled in
+  unsigned leaf_size = 0;  ///< most primitives per leaf: its own, else the sweep's
 };
 
 struct RayKindConfig {

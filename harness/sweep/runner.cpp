@@ -101,7 +101,7 @@ VariantParams params_of(const SweepConfig& c, const VariantConfig& v, float thet
   VariantParams p;
   p.theta = theta;
   p.levels = c.levels;
-  p.leaf_size = c.leaf_size;
+  p.leaf_size = v.leaf_size;
   p.seed = c.seed;
   p.options = v.options;
   return p;
@@ -325,7 +325,7 @@ class Runner {
     opt("depth", b.depth);
     if (b.bvh_hash) base.set("bvh_hash", hash_hex(*b.bvh_hash));
     base.set("levels", uint64_t(c_.levels));
-    base.set("leaf_size", uint64_t(c_.leaf_size));
+    base.set("leaf_size", uint64_t(vc.leaf_size));
     base.set("seed", c_.seed);
     base.set("options", vc.options.empty() ? std::string() : vc.options.dump());
     base.set("host", host_name());

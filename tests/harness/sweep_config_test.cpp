@@ -41,6 +41,8 @@ TEST(SweepConfig, DefaultsFromTheKeyTable) {
   EXPECT_EQ(c.warmup, 1u);
   EXPECT_EQ(c.levels, 3u);
   EXPECT_EQ(c.leaf_size, 4u);
+  EXPECT_EQ(c.variants[1].leaf_size, 4u);  // the sweep's
+  EXPECT_EQ(c.as_run["variants"][1]["leaf_size"], 4);
   ASSERT_TRUE(c.coherent && c.incoherent);
   EXPECT_EQ(c.coherent->width, 1024u);
   EXPECT_EQ(c.incoherent->width, 1024u);  // follows coherent
@@ -52,6 +54,20 @@ TEST(SweepConfig, DefaultsFromTheKeyTable) {
   EXPECT_EQ(c.variants[2].options["packets"], false);  // declared default filled in
   EXPECT_EQ(c.as_run["repetitions"], 5);
   EXPECT_EQ(c.as_run["models"][1]["generate"]["seed"], 1);
+}
+
+TEST(SweepConfig, AVariantMayHaveItsOwnLeafSize) {
+  json j = minimal();
+  j["leaf_size"] = 2;
+  j["variants"].push_back({{"name", "quant-bt"}, {"label", "quant-bt-1"}, {"leaf_size", 1}});
+  SweepConfig c = parse_sweep_config(j, "/cfg/test.json");
+  EXPECT_EQ(c.variants[1].leaf_size, 2u);
+  EXPECT_EQ(c.variants[3].leaf_size, 1u);
+  EXPECT_EQ(c.as_run["variants"][3]["leaf_size"], 1);
+  // What meta.json records reads back to the same plan.
+  SweepConfig again = parse_sweep_config(c.as_run, "/cfg/test.json");
+  EXPECT_EQ(again.variants[1].leaf_size, 2u);
+  EXPECT_EQ(again.variants[3].leaf_size, 1u);
 }
 
 TEST(SweepConfig, ErrorsNameTheJsonPath) {
@@ -69,6 +85,8 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
       {[](json& j) { j["variants"][2]["hair_accel"] = 3; }, "variants[2].hair_accel: expected string"},
       {[](json& j) { j["variants"][2]["speed"] = true; }, "variants[2].speed: unknown key"},
       {[](json& j) { j["variants"].push_back("aabb-b"); }, "variants[3]: label 'aabb-b' is also variants[0]'s"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"leaf_size", 0}}; }, "variants[1].leaf_size: must be 1-16"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"leaf_size", 17}}; }, "variants[1].leaf_size: must be 1-16"},
       {[](json& j) { j["repetitions"] = "5"; }, "repetitions: expected integer"},
       {[](json& j) { j["repetitions"] = 0; }, "repetitions: must be at least 1"},
       {[](json& j) { j["threads"] = {2, -1}; }, "threads[1]: expected non-negative integers"},

@@ -129,6 +129,29 @@ TEST(Sweep, HeatmapsAndRendersWhenAsked) {
   EXPECT_TRUE(fs::exists(dir.path / "renders" / "curly-t.png"));
 }
 
+TEST(Sweep, AVariantsOwnLeafSizeBuildsAndLabelsItsRows) {
+  test::TempDir dir;
+  json j = tiny_config(false);
+  j["models"].erase(1);
+  j["variants"] = {"woop-b", {{"name", "woop-b"}, {"label", "woop-b-1"}, {"leaf_size", 1}}};
+  j["threads"] = {1};
+  run_sweep(parse_sweep_config(j, dir.str() + "/tiny.json"), {.out_dir = dir.str()});
+  std::map<std::string, ResultRow> by;  // variant, ray kind → first repetition's row
+  for (const ResultRow& r : rows_of(dir.path))
+    if (r.get("rep") == "0") by.emplace(r.get("variant") + " " + r.get("ray_kind"), r);
+  ASSERT_EQ(by.size(), 4u);
+  for (const char* kind : {"coherent", "incoherent"}) {
+    const ResultRow &four = by.at(std::string("woop-b ") + kind), &one = by.at(std::string("woop-b-1 ") + kind);
+    EXPECT_EQ(four.get("leaf_size"), "4");
+    EXPECT_EQ(one.get("leaf_size"), "1");
+    EXPECT_EQ(one.get("base_variant"), "woop-b");
+    EXPECT_EQ(one.get("leaves"), one.get("segments"));  // one segment per leaf
+    EXPECT_LT(std::stoull(four.get("leaves")), std::stoull(one.get("leaves")));
+    EXPECT_EQ(four.get("hits"), one.get("hits"));
+    EXPECT_EQ(one.get("agree_exact"), "1");
+  }
+}
+
 TEST(Sweep, KilledAndResumedEqualsUninterrupted) {
   test::TempDir whole, killed;
   SweepConfig c = tiny(false, whole.str());
