@@ -78,17 +78,24 @@ inline bool segment_may_hit_scalar(const RayPrecomp& r, const RayCurve& rc, Segm
     x = blend_lanes(x, m), y = blend_lanes(y, m);
   }
   // Lanes become (x, y, z, w) of each control point; min and max over them.
-  // std::min(a, b) is _mm_min_ps(b, a), likewise max.
+  // std::min(a, b) is _mm_min_ps(b, a), likewise max; cull_ranges follows.
   _MM_TRANSPOSE4_PS(x, y, z, w);
   const __m128 lo = _mm_min_ps(_mm_min_ps(x, y), _mm_min_ps(z, w));
   const __m128 hi = _mm_max_ps(_mm_max_ps(x, y), _mm_max_ps(z, w));
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   const __m128 mag = _mm_max_ps(_mm_and_ps(lo, abs_mask), _mm_and_ps(hi, abs_mask));  // |x|, |y|, |z|, |w|
-  alignas(16) float l[4], h[4], a[4];
-  _mm_store_ps(l, lo);
-  _mm_store_ps(h, hi);
-  _mm_store_ps(a, mag);
-  return detail::cull_ranges(r, l, h, a, tfar);  // scalar: it mostly stops at the first comparison
+  // cull_ranges in lanes: ext in lane 0, then in every lane; the four
+  // comparisons across the ray in one step and one branch, since whether a
+  // segment is culled is as good as random to the branch predictor.
+  const __m128 a1 = _mm_shuffle_ps(mag, mag, 0x55), a3 = _mm_shuffle_ps(mag, mag, 0xff);
+  const __m128 h3 = _mm_shuffle_ps(hi, hi, 0xff);
+  __m128 ext = _mm_add_ss(h3, _mm_mul_ss(_mm_set_ss(kCullMargin), _mm_add_ss(_mm_max_ss(mag, a1), a3)));
+  ext = _mm_shuffle_ps(ext, ext, 0x00);
+  const __m128 out = _mm_or_ps(_mm_cmpgt_ps(lo, ext), _mm_cmplt_ps(hi, _mm_xor_ps(ext, _mm_set1_ps(-0.0f))));
+  if (_mm_movemask_ps(out) & 3) return false;
+  const float zm = kCullMargin * _mm_cvtss_f32(_mm_shuffle_ps(mag, mag, 0xaa));
+  const float lz = _mm_cvtss_f32(_mm_shuffle_ps(lo, lo, 0xaa)), hz = _mm_cvtss_f32(_mm_shuffle_ps(hi, hi, 0xaa));
+  return (hz + zm) * r.inv_dir_len >= r.ray.tnear && (lz - zm) * r.inv_dir_len <= tfar;
 #else
   return segment_may_hit_scalar(r, rc, seg, tfar);
 #endif
