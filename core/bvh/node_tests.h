@@ -62,8 +62,8 @@ inline __m128 smin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }
 inline __m128 smax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
 
 /// detail::slab in four lanes; returns the lanes that pass.
-[[gnu::always_inline]] inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m128 t1z, float tnear, float tfar,
-                 float* entry) {
+[[gnu::always_inline]] inline int slab4(__m128 t0x, __m128 t1x, __m128 t0y, __m128 t1y, __m128 t0z, __m128 t1z,
+                                        float tnear, float tfar, float* entry) {
   __m128 lo = smax(smax(_mm_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
   __m128 hi = smin(smin(_mm_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
   _mm_storeu_ps(entry, lo);
@@ -72,8 +72,8 @@ inline __m128 smax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
 }
 
 /// Slab distances of four boxes given their bounds per axis.
-[[gnu::always_inline]] inline int slab_boxes4(const RayPrecomp& r, __m128 lx, __m128 ux, __m128 ly, __m128 uy, __m128 lz, __m128 uz,
-                       float tfar, float* entry) {
+[[gnu::always_inline]] inline int slab_boxes4(const RayPrecomp& r, __m128 lx, __m128 ux, __m128 ly, __m128 uy,
+                                              __m128 lz, __m128 uz, float tfar, float* entry) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
   const __m128 ix = _mm_set1_ps(r.inv_dir.x), iy = _mm_set1_ps(r.inv_dir.y), iz = _mm_set1_ps(r.inv_dir.z);
   return slab4(_mm_mul_ps(_mm_sub_ps(lx, ox), ix), _mm_mul_ps(_mm_sub_ps(ux, ox), ix),

@@ -31,15 +31,20 @@ namespace hb {
 inline constexpr float kCullMargin = 1e-5f;
 
 namespace detail {
+/// Whether the depth range [lz, hz] (magnitude az), widened by the margin,
+/// meets [tnear, tfar] along the ray.
+[[gnu::always_inline]] inline bool depth_may_hit(const RayPrecomp& r, float lz, float hz, float az, float tfar) {
+  const float zm = kCullMargin * az;
+  return (hz + zm) * r.inv_dir_len >= r.ray.tnear && (lz - zm) * r.inv_dir_len <= tfar;
+}
+
 /// The cull's decision from the ranges of x, y, z and w over the control
 /// points (lo l, hi h, magnitude a). The margin follows the magnitudes the
 /// piece test rounds at: the curve's coordinates across the ray, and its depth.
-[[gnu::always_inline]] inline bool cull_ranges(const RayPrecomp& r, const float* l, const float* h, const float* a,
-                                               float tfar) {
+inline bool cull_ranges(const RayPrecomp& r, const float* l, const float* h, const float* a, float tfar) {
   const float ext = h[3] + kCullMargin * (std::max(a[1], a[0]) + a[3]);
   if (l[0] > ext || h[0] < -ext || l[1] > ext || h[1] < -ext) return false;
-  const float zm = kCullMargin * a[2];
-  return (h[2] + zm) * r.inv_dir_len >= r.ray.tnear && (l[2] - zm) * r.inv_dir_len <= tfar;
+  return depth_may_hit(r, l[2], h[2], a[2], tfar);
 }
 }  // namespace detail
 
@@ -70,7 +75,8 @@ inline bool segment_may_hit_scalar(const RayPrecomp& r, const RayCurve& rc, Segm
 
 /// segment_may_hit_scalar with the four control points in SSE lanes: the
 /// same operations per value, so the same decision (tests/core checks it).
-[[gnu::always_inline]] inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg, float tfar) {
+[[gnu::always_inline]] inline bool segment_may_hit(const RayPrecomp& r, const RayCurve& rc, SegmentRef seg,
+                                                   float tfar) {
 #if defined(__SSE4_1__)
   __m128 x = _mm_load_ps(rc.x), y = _mm_load_ps(rc.y), z = _mm_load_ps(rc.z), w = _mm_load_ps(rc.w);
   if (seg.level() != 0) {
@@ -93,9 +99,8 @@ inline bool segment_may_hit_scalar(const RayPrecomp& r, const RayCurve& rc, Segm
   ext = _mm_shuffle_ps(ext, ext, 0x00);
   const __m128 out = _mm_or_ps(_mm_cmpgt_ps(lo, ext), _mm_cmplt_ps(hi, _mm_xor_ps(ext, _mm_set1_ps(-0.0f))));
   if (_mm_movemask_ps(out) & 3) return false;
-  const float zm = kCullMargin * _mm_cvtss_f32(_mm_shuffle_ps(mag, mag, 0xaa));
-  const float lz = _mm_cvtss_f32(_mm_shuffle_ps(lo, lo, 0xaa)), hz = _mm_cvtss_f32(_mm_shuffle_ps(hi, hi, 0xaa));
-  return (hz + zm) * r.inv_dir_len >= r.ray.tnear && (lz - zm) * r.inv_dir_len <= tfar;
+  auto lane2 = [](__m128 v) { return _mm_cvtss_f32(_mm_shuffle_ps(v, v, 0xaa)); };
+  return detail::depth_may_hit(r, lane2(lo), lane2(hi), lane2(mag), tfar);
 #else
   return segment_may_hit_scalar(r, rc, seg, tfar);
 #endif
