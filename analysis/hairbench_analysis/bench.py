@@ -28,18 +28,11 @@ BUILD_PEAK = 3.0
 SCALING = 1.8
 
 
-def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str) -> pd.DataFrame:
-    sel = runs_t[(runs_t["model"] == model) & (runs_t["variant"] == variant) & (runs_t["ray_kind"] == kind)]
+def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str, by: str = "variant") -> pd.DataFrame:
+    """The rows of `variant` (by label; by="base_variant": under any label, e.g. other leaf sizes)."""
+    sel = runs_t[(runs_t["model"] == model) & (runs_t[by] == variant) & (runs_t["ray_kind"] == kind)]
     if sel.empty:
         raise Missing(f"no {kind} rows of {variant} on {model}")
-    return sel
-
-
-def _family(runs_t: pd.DataFrame, model: str, base: str, kind: str) -> pd.DataFrame:
-    """The rows of `base` under any label (base_variant), e.g. at other leaf sizes."""
-    sel = runs_t[(runs_t["model"] == model) & (runs_t["base_variant"] == base) & (runs_t["ray_kind"] == kind)]
-    if sel.empty:
-        raise Missing(f"no {kind} rows of {base} on {model}")
     return sel
 
 
@@ -60,7 +53,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                q = _family(runs_t, m, QUANT_BT, kind)
+                q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
@@ -83,7 +76,7 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                ws = _family(runs_t, m, WOOP_B, kind)
+                ws = _mrps(runs_t, m, WOOP_B, kind, by="base_variant")
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue

@@ -209,6 +209,11 @@ ModelConfig parse_model(const json& j, const std::string& path, const std::strin
   return m;
 }
 
+/// A leaf size, top level or a variant's: what the builder accepts.
+void check_leaf_size(const Section& s, unsigned leaf_size) {
+  if (leaf_size < 1 || leaf_size > 16) s.fail(s.at("leaf_size"), "must be 1-16");
+}
+
 VariantConfig parse_variant(const json& j, const std::string& path, const std::string& source, json& as_run) {
   json obj = j.is_string() ? json{{"name", j}} : j;
   if (!obj.is_object()) throw Error(source + ": " + path + ": expected a variant name or an object, got " + j.dump());
@@ -230,7 +235,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
   s.as_run["label"] = v.label;
   if (json ls = s.get("leaf_size"); !ls.is_null()) {
     v.leaf_size = ls.get<unsigned>();
-    if (v.leaf_size < 1 || v.leaf_size > 16) s.fail(s.at("leaf_size"), "must be 1-16");
+    check_leaf_size(s, v.leaf_size);
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
@@ -311,7 +316,7 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
   if (c.repetitions == 0) top.fail("repetitions", "must be at least 1");
   c.levels = unsigned(top.integer("levels"));
   c.leaf_size = unsigned(top.integer("leaf_size"));
-  if (c.leaf_size < 1 || c.leaf_size > 16) top.fail("leaf_size", "must be 1-16");
+  check_leaf_size(top, c.leaf_size);
   for (size_t i = 0; i < c.variants.size(); ++i)
     if (c.variants[i].leaf_size == 0) {
       c.variants[i].leaf_size = c.leaf_size;
