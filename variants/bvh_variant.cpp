@@ -25,6 +25,12 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
     throw Error(name_ + ": option kernel is '" + kernel + "'; known: simd, scalar");
   simd_ = kernel == "simd";
   report_.extra["kernel"] = simd_ && kSimdPieces ? "simd" : "scalar";
+  std::string leaf = option_value(info, params.options, "leaf").get<std::string>();
+  if (leaf != "refs" && leaf != "boxes")
+    throw Error(name_ + ": option leaf is '" + leaf + "'; known: refs, boxes");
+  LayoutConfig layout = comp_.layout;
+  layout.leaf_boxes = leaf == "boxes";
+  report_.extra["leaf"] = leaf;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
@@ -46,7 +52,7 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   }
 
   auto t2 = std::chrono::steady_clock::now();
-  bvh_ = write_nodes(tree, curves, params.levels, comp_.layout);
+  bvh_ = write_nodes(tree, curves, params.levels, layout);
   report_.compress_seconds = seconds_since(t2);
   report_.primitives = tree.prims.size();
   tree = BuildTree{};
@@ -94,7 +100,10 @@ namespace hb {
 std::vector<VariantOption> bvh_variant_options() {
   return {{"kernel", "string", "\"simd\"",
            "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
-           "Both give the same hits bit for bit"}};
+           "Both give the same hits bit for bit"},
+          {"leaf", "string", "\"refs\"",
+           "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
+           "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded"}};
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

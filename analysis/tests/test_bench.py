@@ -45,3 +45,20 @@ def test_the_best_leaf_size_of_a_variant_counts(tmp_path):
     assert "woop-b-1 (leaf size 1) 18.00 vs embree 12.00 MRPS: 1.50x" in text
     assert "## PASS: 2." in text
 
+
+def test_boxed_leaves_are_named_as_such(tmp_path):
+    # woop-b again with boxed leaves at leaf size 16 (option leaf = boxes), faster still: the
+    # summary names the layout, so a reader sees it is not the paper's leaf.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    extra = rows[rows["variant"] == "woop-b"].copy()
+    extra["variant"] = "woop-b-boxes16"
+    extra["leaf_size"] = 16
+    extra["options"] = '{"kernel":"simd","leaf":"boxes"}'
+    extra["mrps"] *= 3
+    extra["seconds"] /= 3
+    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    assert "woop-b-boxes16 (leaf size 16, boxed leaves)" in text, text
+

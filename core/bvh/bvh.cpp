@@ -24,6 +24,7 @@ uint64_t Bvh::hash() const {
   fnv_vec(h, obb_nodes);
   fnv_vec(h, quant_nodes);
   fnv_vec(h, leaf_refs);
+  if (!leaf_boxes.empty()) fnv_vec(h, leaf_boxes);  // the paper's layouts keep their hashes
   fnv_vec(h, curve_ids);
   fnv(h, &root, sizeof root);
   return h;

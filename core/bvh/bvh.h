@@ -20,7 +20,7 @@ struct MemoryBytes {
   uint64_t aabb = 0;    ///< AABBNode4 array
   uint64_t quant = 0;   ///< QuantNode4 array
   uint64_t obb = 0;     ///< OBBNode4 array
-  uint64_t leaf = 0;    ///< SegmentRef array (the leaves)
+  uint64_t leaf = 0;    ///< SegmentRef array (the leaves), and boxed leaves' codes
   uint64_t curves = 0;  ///< the curves, 64 B each, and their model indices, 4 B each
   /// A hierarchy whose split by node type is not known (Embree's): all of it
   /// here, the four node categories above left at 0. Ours keep this 0.
@@ -33,6 +33,10 @@ struct Bvh {
   std::vector<OBBNode4> obb_nodes;
   std::vector<QuantNode4> quant_nodes;
   std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
+  /// Boxed leaves only (leaf_boxes.h): 6 codes per reference, a leaf's at
+  /// 6·leaf_first, structure of arrays; 8 bytes of padding at the end. Empty
+  /// for the paper's layouts.
+  std::vector<uint8_t> leaf_boxes;
   std::shared_ptr<const std::vector<Curve>> curves;
   /// curve_ids[i]: the model's index of curves[i], which hits report.
   std::vector<uint32_t> curve_ids;
@@ -45,7 +49,7 @@ struct Bvh {
     m.aabb = aabb_nodes.size() * sizeof(AABBNode4);
     m.quant = quant_nodes.size() * sizeof(QuantNode4);
     m.obb = obb_nodes.size() * sizeof(OBBNode4);
-    m.leaf = leaf_refs.size() * sizeof(SegmentRef);
+    m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;
   }

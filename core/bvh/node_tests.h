@@ -22,6 +22,22 @@ struct ChildHits {
   float entry[4];
 };
 
+/// A ray in a boxed leaf's grid coordinates (leaf_boxes.h): o[a] + t / rd[a]
+/// along axis a, with the ray's own t (the frame maps are affine).
+struct LeafRay {
+  float o[3];
+  float rd[3];
+};
+
+/// The ray in each of an OBB node's four child unit boxes: origin o' = M·o + T
+/// and inverse direction 1 / (M·d), lane i for child i. Boxed leaves
+/// (leaf_boxes.h) take it, in their grid, as their frame.
+struct UnitRays4 {
+  alignas(16) float o[3][4];
+  alignas(16) float inv_dir[3][4];
+  LeafRay leaf_ray(int i) const { return {{o[0][i], o[1][i], o[2][i]}, {inv_dir[0][i], inv_dir[1][i], inv_dir[2][i]}}; }
+};
+
 namespace detail {
 
 /// Slack on the far slab distance: three ulps' worth (pbrt's gamma(3)) keeps
@@ -108,7 +124,9 @@ inline ChildHits intersect_children_scalar(const QuantNode4& n, const Box3f& fra
 
 // ---- OBBNode4: the ray taken into each child's unit-box space --------------
 
-inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+/// `unit`, when given, receives the ray in every live child's unit box.
+inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& r, float tfar,
+                                           UnitRays4* unit = nullptr) {
   ChildHits h;
   const Vec3f o = r.ray.org, d = r.ray.dir;
   for (int i = 0; i < 4; ++i) {
@@ -118,6 +136,7 @@ inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& 
     for (int k = 0; k < 3; ++k) {
       oo[k] = n.m[k][0][i] * o.x + n.m[k][1][i] * o.y + n.m[k][2][i] * o.z + n.m[k][3][i];
       idd[k] = 1.0f / (n.m[k][0][i] * d.x + n.m[k][1][i] * d.y + n.m[k][2][i] * d.z);
+      if (unit) unit->o[k][i] = oo[k], unit->inv_dir[k][i] = idd[k];
     }
     if (detail::slab(-oo[0] * idd[0], (1.0f - oo[0]) * idd[0], -oo[1] * idd[1], (1.0f - oo[1]) * idd[1],
                      -oo[2] * idd[2], (1.0f - oo[2]) * idd[2], r.ray.tnear, tfar, h.entry[i]))
@@ -171,7 +190,8 @@ inline constexpr bool kSimdNodes = true;
   return h;
 }
 
-[[gnu::always_inline]] inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
+[[gnu::always_inline]] inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
+                                                                UnitRays4* unit = nullptr) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
   const __m128 dx = _mm_set1_ps(r.ray.dir.x), dy = _mm_set1_ps(r.ray.dir.y), dz = _mm_set1_ps(r.ray.dir.z);
   const __m128 one = _mm_set1_ps(1.0f), sign = _mm_set1_ps(-0.0f);
@@ -181,6 +201,7 @@ inline constexpr bool kSimdNodes = true;
     __m128 oo = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, ox), _mm_mul_ps(m1, oy)), _mm_mul_ps(m2, oz)),
                            _mm_load_ps(n.m[k][3]));
     __m128 idd = _mm_div_ps(one, _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, dx), _mm_mul_ps(m1, dy)), _mm_mul_ps(m2, dz)));
+    if (unit) _mm_store_ps(unit->o[k], oo), _mm_store_ps(unit->inv_dir[k], idd);
     t0[k] = _mm_mul_ps(_mm_xor_ps(oo, sign), idd);
     t1[k] = _mm_mul_ps(_mm_sub_ps(one, oo), idd);
   }
@@ -198,8 +219,9 @@ inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame
                                          Box3f (&boxes)[4]) {
   return intersect_children_scalar(n, frame, r, tfar, boxes);
 }
-inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar) {
-  return intersect_children_scalar(n, r, tfar);
+inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
+                                         UnitRays4* unit = nullptr) {
+  return intersect_children_scalar(n, r, tfar, unit);
 }
 #endif
 

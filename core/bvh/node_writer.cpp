@@ -1,14 +1,14 @@
 #include "core/bvh/node_writer.h"
 
+#include "core/bvh/leaf_boxes.h"
+
 namespace hb {
 
 void obb_to_unit_box(const OrientedBox& obb, float m[3][4]) {
   const Vec3f axes[3] = {obb.frame.vx, obb.frame.vy, obb.frame.vz};
-  const Vec3f lo = obb.box.lower, ext = obb.box.extent();
-  float scale_floor = max_component(max(max(lo, -lo), max(obb.box.upper, -obb.box.upper))) * 0x1p-20f + 0x1p-100f;
+  const Vec3f lo = obb.box.lower, scale = unit_scale(obb.box);
   for (int r = 0; r < 3; ++r) {
-    float e = std::max(ext[r], scale_floor);
-    float inv = 1.0f / e;
+    const float inv = scale[r];
     m[r][0] = axes[r].x * inv;
     m[r][1] = axes[r].y * inv;
     m[r][2] = axes[r].z * inv;
@@ -20,16 +20,19 @@ namespace {
 
 class Writer {
  public:
-  Writer(const BuildTree& tree, const LayoutConfig& layout, Bvh& bvh) : tree_(tree), layout_(layout), bvh_(bvh) {}
+  Writer(const BuildTree& tree, const std::vector<Curve>& curves, const LayoutConfig& layout, Bvh& bvh)
+      : tree_(tree), curves_(curves), layout_(layout), bvh_(bvh) {}
 
   /// Algorithm 2 (COMPRESS). The recursive call there passes
   /// `node.usesAABB == true` as parentUsesOBB; the text and Figure 3 say the
   /// children of an OBB node stay at full precision, i.e. the flag must be
   /// "this node uses OBBs". We follow the text. `own_box` is the node's own
   /// box as its parent stores it (decoded, when the parent is quantized): the
-  /// frame its quantized children are coded in.
-  NodeRef write(const BuildChild& c, bool parent_uses_obb, const Box3f& own_box) {
-    if (c.leaf) return write_leaf(c);
+  /// frame its quantized children are coded in. A child of an OBB node also
+  /// gets its OBB (`own_obb`), the frame of its segments' boxes if it is a
+  /// boxed leaf; any other leaf's frame is `own_box`.
+  NodeRef write(const BuildChild& c, bool parent_uses_obb, const Box3f& own_box, const OrientedBox* own_obb = nullptr) {
+    if (c.leaf) return write_leaf(c, own_obb ? *own_obb : OrientedBox{Frame{}, own_box});
     const BuildNode& n = tree_.nodes[c.index];
     if (n.oriented) {
       uint64_t id = bvh_.obb_nodes.size();
@@ -44,7 +47,8 @@ class Writer {
         }
         for (int r = 0; r < 3; ++r)
           for (int k = 0; k < 4; ++k) node.m[r][k][i] = m[r][k];
-        node.child[i] = i < n.child_count ? write(n.child[i], true, n.child[i].aabb) : NodeRef{};
+        node.child[i] =
+            i < n.child_count ? write(n.child[i], true, n.child[i].aabb, &tree_.obbs[n.obbs][i]) : NodeRef{};
       }
       bvh_.obb_nodes[id] = node;
       return NodeRef::node(NodeType::obb, id);
@@ -93,13 +97,20 @@ class Writer {
 
  private:
   const BuildTree& tree_;
+  const std::vector<Curve>& curves_;
   const LayoutConfig& layout_;
   Bvh& bvh_;
 
-  NodeRef write_leaf(const BuildChild& c) {
+  NodeRef write_leaf(const BuildChild& c, const OrientedBox& frame) {
     if (c.count == 0) return NodeRef{};
     uint64_t first = bvh_.leaf_refs.size();
     for (uint32_t i = 0; i < c.count; ++i) bvh_.leaf_refs.push_back(tree_.prims[c.index + i]);
+    if (layout_.leaf_boxes) {
+      // Coded while the references still name the model's curves.
+      bvh_.leaf_boxes.resize(6 * (first + c.count));
+      encode_leaf_boxes(curves_, std::span(bvh_.leaf_refs).subspan(first, c.count), frame,
+                        bvh_.leaf_boxes.data() + 6 * first);
+    }
     return NodeRef::leaf(first, c.count);
   }
 };
@@ -138,12 +149,15 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   bvh.leaf_refs.reserve(tree.prims.size());
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
-  bvh.root = Writer(tree, layout, bvh).write(tree.root, true, tree.root.aabb);
+  bvh.root = Writer(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
+  // leaf_box_mask reads up to 7 bytes past a leaf's codes.
+  if (layout.leaf_boxes) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + 8, 0);
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
   bvh.obb_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
+  bvh.leaf_boxes.shrink_to_fit();
   store_curves_in_leaf_order(bvh);
   return bvh;
 }

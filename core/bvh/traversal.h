@@ -1,16 +1,19 @@
 // Single-ray closest-hit traversal of every layout (Section 3.4): nearest
 // child first, dispatch on the child reference's type, the stack carrying the
-// decoded box a quantized node needs as its frame; leaves cull segments whose
-// control-point hull misses the ray (segment_cull.h) and run the reference
-// line-piece test with 2^(L−s) pieces per segment on the rest. Counting is a template
-// flag of the same code, so the timed traversal pays nothing for it.
+// decoded box a quantized node needs as its frame (and, for boxed leaves, the
+// ray in the leaf's frame); leaves cull segments whose control-point hull
+// misses the ray (segment_cull.h) and run the reference line-piece test with
+// 2^(L−s) pieces per segment on the rest. Counting is a template flag of the
+// same code, so the timed traversal pays nothing for it.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <new>
 
 #include "core/bvh/bvh.h"
+#include "core/bvh/leaf_boxes.h"
 #include "core/bvh/node_tests.h"
 #include "core/intersect/line_pieces_simd.h"
 #include "core/intersect/segment_cull.h"
@@ -23,18 +26,21 @@ struct TraversalCounters {
   uint64_t visits_quant = 0;   ///< QuantNode4 visited
   uint64_t visits_obb = 0;     ///< OBBNode4 visited
   uint64_t visits_leaf = 0;    ///< leaves visited
-  uint64_t segment_tests = 0;  ///< segment references tested in leaves
+  uint64_t segment_tests = 0;  ///< segment references reached in leaves
+  uint64_t segment_loads = 0;  ///< of those, the ones whose curve is loaded and culled (boxed leaves: box entered)
   uint64_t piece_tests = 0;    ///< line pieces tested
   TraversalCounters& operator+=(const TraversalCounters& o) {
     visits_aabb += o.visits_aabb; visits_quant += o.visits_quant; visits_obb += o.visits_obb;
-    visits_leaf += o.visits_leaf; segment_tests += o.segment_tests; piece_tests += o.piece_tests;
+    visits_leaf += o.visits_leaf; segment_tests += o.segment_tests; segment_loads += o.segment_loads;
+    piece_tests += o.piece_tests;
     return *this;
   }
   /// Calls f(name, value) for each counter: the names of `trace --stats` and results.csv.
   template <class F>
   void for_each(F&& f) const {
     f("visits_aabb", visits_aabb); f("visits_quant", visits_quant); f("visits_obb", visits_obb);
-    f("visits_leaf", visits_leaf); f("segment_tests", segment_tests); f("piece_tests", piece_tests);
+    f("visits_leaf", visits_leaf); f("segment_tests", segment_tests); f("segment_loads", segment_loads);
+    f("piece_tests", piece_tests);
   }
 };
 
@@ -57,13 +63,26 @@ struct RawArray {
   const T& operator[](int i) const { return *std::launder(reinterpret_cast<const T*>(bytes) + i); }
 };
 
+/// What a child needs from its parent to be visited: a quantized node its
+/// box (the frame its children decode in), a boxed leaf the ray in its frame
+/// (LeafRay). 24 bytes either way, so one array carries both, and a child's
+/// frame is copied with it whatever its type.
+struct ChildFrame {
+  float v[6];
+};
+static_assert(sizeof(Box3f) == sizeof(ChildFrame) && sizeof(LeafRay) == sizeof(ChildFrame));
+inline ChildFrame as_frame(const Box3f& b) { return std::bit_cast<ChildFrame>(b); }
+inline ChildFrame as_frame(const LeafRay& l) { return std::bit_cast<ChildFrame>(l); }
+inline Box3f as_box(const ChildFrame& f) { return std::bit_cast<Box3f>(f); }
+inline LeafRay as_leaf_ray(const ChildFrame& f) { return std::bit_cast<LeafRay>(f); }
+
 /// The children of one node that the ray enters: reference, entry distance
-/// and, for quantized children only, their box (the frame they decode in).
+/// and frame (for quantized nodes and boxed leaves; any value for others).
 struct Found {
   int n = 0;
   NodeRef ref[4];
   float entry[4];
-  Box3f box[4];
+  ChildFrame frame[4];
 };
 
 }  // namespace detail
@@ -73,20 +92,23 @@ inline constexpr int kTraversalStackSize = 256;
 namespace detail {
 
 /// The loop of traverse(), for hierarchies with (Quant) or without quantized
-/// nodes: only the former keep frames, so the others skip the type checks
-/// for them. It descends into the nearest child directly and pushes the
-/// others far to near. A stack entry is 16 bytes; the box a quantized node
-/// needs as its frame goes to a parallel array, written only for quantized
-/// children.
-template <bool Count, bool Simd, bool Quant>
+/// nodes, and with (Boxes) or without boxed leaves: only those keep frames,
+/// so the others skip all work for them. It descends into the nearest child
+/// directly and pushes the others far to near. A stack entry is 16 bytes;
+/// frames go to a parallel array.
+template <bool Count, bool Simd, bool Quant, bool Boxes>
 void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
+  auto needs_frame = [](NodeRef c) {
+    return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
+  };
   const Curve* curves = bvh.curves->data();
   RawArray<StackEntry, kTraversalStackSize> stack;
-  RawArray<Box3f, kTraversalStackSize> frames;
+  RawArray<ChildFrame, kTraversalStackSize> frames;
   int sp = 0;
   NodeRef ref = bvh.root;
-  Box3f frame = bvh.root_box;  // valid while ref is a quantized node
+  // The frame of `ref`, if it needs one: the root's box, or the ray in it.
+  ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray(r, bvh.root_box)) : as_frame(bvh.root_box);
   Found f;
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
@@ -100,7 +122,8 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          if (Quant && n.child[i].type() == NodeType::quant) f.box[f.n] = n.box(i);
+          if (Quant && n.child[i].type() == NodeType::quant) f.frame[f.n] = as_frame(n.box(i));
+          if (Boxes && n.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray(r, n.box(i)));
           ++f.n;
         }
         break;
@@ -109,13 +132,15 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
         if constexpr (Count) ++counters.visits_quant;
         const QuantNode4& n = bvh.quant_nodes[ref.index()];
         Box3f boxes[4];
-        ChildHits h = Simd ? intersect_children_simd(n, frame, r, tfar, boxes)
-                           : intersect_children_scalar(n, frame, r, tfar, boxes);
+        const Box3f own = as_box(frame);
+        ChildHits h = Simd ? intersect_children_simd(n, own, r, tfar, boxes)
+                           : intersect_children_scalar(n, own, r, tfar, boxes);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          f.box[f.n] = boxes[i];
+          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray(r, boxes[i]))
+                                                                      : as_frame(boxes[i]);
           ++f.n;
         }
         break;
@@ -123,11 +148,15 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
       case NodeType::obb: {
         if constexpr (Count) ++counters.visits_obb;
         const OBBNode4& n = bvh.obb_nodes[ref.index()];
-        ChildHits h = Simd ? intersect_children_simd(n, r, tfar) : intersect_children_scalar(n, r, tfar);
+        UnitRays4 unit;
+        UnitRays4* want = Boxes ? &unit : nullptr;
+        ChildHits h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
+        if constexpr (Boxes) to_leaf_rays<Simd>(unit);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
+          if constexpr (Boxes) f.frame[f.n] = as_frame(unit.leaf_ray(i));  // read only if it is a leaf
           ++f.n;
         }
         break;
@@ -138,15 +167,27 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
           counters.segment_tests += ref.leaf_count();
         }
         const SegmentRef* refs = bvh.leaf_refs.data() + ref.leaf_first();
-        // Ask for every curve of the leaf first, so their loads overlap.
-        for (unsigned k = 0; k < ref.leaf_count(); ++k) __builtin_prefetch(curves + refs[k].curve());
-        for (unsigned k = 0; k < ref.leaf_count(); ++k) {
+        const unsigned count = ref.leaf_count();
+        auto test = [&](unsigned k) __attribute__((always_inline)) {
           const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
-          if (!segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) continue;
+          if (!segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) return;
           const SegmentRef seg = refs[k].with_curve(bvh.model_curve(uint32_t(refs[k].curve())));
           unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
                                  : intersect_segment(r, rc, seg, bvh.levels, hit);
           if constexpr (Count) counters.piece_tests += pieces;
+        };
+        if constexpr (Boxes) {
+          // Only the segments whose box the ray enters.
+          const uint8_t* codes = bvh.leaf_boxes.data() + 6 * ref.leaf_first();
+          const LeafRay l = as_leaf_ray(frame);
+          const unsigned todo = Simd ? leaf_box_mask(codes, count, l, r.ray.tnear, tfar)
+                                     : leaf_box_mask_scalar(codes, count, l, r.ray.tnear, tfar);
+          if constexpr (Count) counters.segment_loads += unsigned(__builtin_popcount(todo));
+          for (unsigned m = todo; m; m &= m - 1) test(unsigned(__builtin_ctz(m)));
+        } else {
+          if constexpr (Count) counters.segment_loads += count;
+          for (unsigned k = 0; k < count; ++k) __builtin_prefetch(curves + refs[k].curve());
+          for (unsigned k = 0; k < count; ++k) test(k);
         }
         break;
       }
@@ -160,11 +201,11 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
         for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
       for (int i = f.n - 1; i > 0; --i) {
         const int c = order[i];
-        if (Quant && f.ref[c].type() == NodeType::quant) frames.put(sp, f.box[c]);
+        if (needs_frame(f.ref[c])) frames.put(sp, f.frame[c]);
         stack.put(sp++, {f.ref[c], f.entry[c]});
       }
       ref = f.ref[order[0]];
-      if (Quant && ref.type() == NodeType::quant) frame = f.box[order[0]];
+      if (needs_frame(ref)) frame = f.frame[order[0]];
       continue;
     }
     // Pop the next node the ray can still reach before its closest hit.
@@ -174,7 +215,7 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
       if (e.entry <= std::min(r.ray.tfar, hit.t)) break;
     }
     ref = stack[sp].ref;
-    if (Quant && ref.type() == NodeType::quant) frame = frames[sp];
+    if (needs_frame(ref)) frame = frames[sp];
   }
 }
 
@@ -187,10 +228,14 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
 /// scalar reference's hits bit for bit (tests/variants checks it).
 template <bool Count, bool Simd = true>
 void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
-  if (bvh.quant_nodes.empty())
-    detail::traverse_layout<Count, Simd, false>(bvh, r, hit, counters);
-  else
-    detail::traverse_layout<Count, Simd, true>(bvh, r, hit, counters);
+  const bool quant = !bvh.quant_nodes.empty(), boxes = !bvh.leaf_boxes.empty();
+  if (!boxes) {
+    if (!quant) detail::traverse_layout<Count, Simd, false, false>(bvh, r, hit, counters);
+    else detail::traverse_layout<Count, Simd, true, false>(bvh, r, hit, counters);
+  } else {
+    if (!quant) detail::traverse_layout<Count, Simd, false, true>(bvh, r, hit, counters);
+    else detail::traverse_layout<Count, Simd, true, true>(bvh, r, hit, counters);
+  }
 }
 
 }  // namespace hb

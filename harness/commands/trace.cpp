@@ -21,7 +21,7 @@ void add_trace(CLI::App& app) {
     VariantParams params;
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
-    std::string hair_accel = "default", max_isa;
+    std::string hair_accel = "default", max_isa, leaf;
     bool packets = false;
   };
   auto args = std::make_shared<Args>();
@@ -37,6 +37,9 @@ void add_trace(CLI::App& app) {
                                                     "bvh4obb.virtualcurve8i or bvh8obb.virtualcurve8v")->capture_default_str();
   sub->add_option("--max-isa", args->max_isa, "embree only: cap Embree's ISA (sse2, sse4.2, avx, avx2, ...)");
   sub->add_flag("--packets", args->packets, "embree only: trace 8-ray packets (rtcIntersect8)");
+  sub->add_option("--leaf", args->leaf,
+                  "our BVH variants only: refs (the paper's leaves, the default) or boxes (every segment also "
+                  "gets an 8-bit box in its leaf's frame; `hairbench variants` says more)");
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
@@ -62,6 +65,7 @@ void add_trace(CLI::App& app) {
       p.options["hair_accel"] = args->hair_accel;
       if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
       p.options["packets"] = args->packets;
+      if (!args->leaf.empty()) p.options["leaf"] = args->leaf;
       v = info.make();
       std::ostringstream what;
       what << "building " << info.name;

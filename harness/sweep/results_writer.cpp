@@ -17,7 +17,7 @@ const std::vector<std::string>& result_columns() {
       "rep", "seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
       "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
       "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth",
-      "visits_aabb", "visits_quant", "visits_obb", "visits_leaf", "segment_tests", "piece_tests",
+      "visits_aabb", "visits_quant", "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests",
       "hits", "hit_rate", "agree_rate", "agree_exact", "bvh_hash", "levels", "leaf_size", "seed", "options", "host"};
   return cols;
 }

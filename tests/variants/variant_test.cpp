@@ -68,7 +68,11 @@ const Scene& scene(const std::string& name) {
 
 struct Case {
   std::string variant, scene;
-  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.variant << " on " << c.scene; }
+  std::string leaf = "refs";  ///< option "leaf": the paper's leaves, or boxed leaves (leaf_boxes.h)
+  unsigned leaf_size = 4;
+  friend void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ")";
+  }
 };
 
 class VariantTest : public ::testing::TestWithParam<Case> {};
@@ -83,6 +87,8 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
   for (float theta : thetas) {
     VariantParams p;
     p.theta = theta;
+    p.leaf_size = c.leaf_size;
+    p.options["leaf"] = c.leaf;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -105,12 +111,15 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       ASSERT_TRUE(counters.has_value() && scalar_counters.has_value());
       EXPECT_EQ(scalar_counters->visits_leaf, counters->visits_leaf);
       EXPECT_EQ(scalar_counters->piece_tests, counters->piece_tests) << "SIMD and scalar cull differently";
+      EXPECT_EQ(scalar_counters->segment_loads, counters->segment_loads) << "SIMD and scalar box tests differ";
+      EXPECT_LE(counters->segment_loads, counters->segment_tests);
+      if (c.leaf == "refs") EXPECT_EQ(counters->segment_loads, counters->segment_tests);
       EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";
       EXPECT_GT(counters->visits_leaf, 0u);
       EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);
       // The hull cull (segment_cull.h) skips segments: at most 2^L pieces each,
       // and some pieces wherever a hit was found.
-      EXPECT_LE(counters->piece_tests, counters->segment_tests << p.levels);
+      EXPECT_LE(counters->piece_tests, counters->segment_loads << p.levels);
       size_t kind_hits = 0;
       for (const Hit& h : got) kind_hits += h.valid();
       if (kind_hits) EXPECT_GT(counters->piece_tests, 0u);
@@ -132,7 +141,9 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * 128);
     EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * 224);
     EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
-    EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8);
+    EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
+    // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
+    EXPECT_EQ(b.leaf_boxes.size(), c.leaf == "boxes" ? 6 * b.leaf_refs.size() + 8 : 0u);
     EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
     // The curves in leaf order: a permutation of the model's, first reached in
     // leaf order.
@@ -166,21 +177,27 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
 }
 
 /// Every registered variant whose `exact` flag is as given, on every scene.
-std::vector<Case> cases(bool exact, std::initializer_list<const char*> scenes) {
+std::vector<Case> cases(bool exact, std::initializer_list<const char*> scenes, const char* leaf = "refs",
+                        unsigned leaf_size = 4) {
   std::vector<Case> out;
   for (const char* s : scenes)
     for (const VariantInfo& v : variant_registry())
-      if (v.exact == exact) out.push_back({v.name, s});
+      if (v.exact == exact) out.push_back({v.name, s, leaf, leaf_size});
   return out;
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   std::string n = i.param.variant + "_" + i.param.scene;
+  if (i.param.leaf != "refs") n += "_" + i.param.leaf + std::to_string(i.param.leaf_size);
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 }
 
 INSTANTIATE_TEST_SUITE_P(OurVariants, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy", "curly", "fur"})), case_name);
+// Boxed leaves (leaf_boxes.h) at a full batch of eight, at two batches and at one segment.
+INSTANTIATE_TEST_SUITE_P(BoxedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "boxes", 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(BoxedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy"}, "boxes", 16)), case_name);
+INSTANTIATE_TEST_SUITE_P(BoxedLeaves1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "boxes", 1)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
