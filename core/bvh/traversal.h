@@ -99,6 +99,24 @@ namespace detail {
 template <bool Count, bool Simd, bool Quant, bool Boxes>
 void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
+  // Pushed children are asked for at once, so their loads overlap the work
+  // before they are popped: where a reference's node begins, by type (for a
+  // leaf, its codes or references), without a branch.
+  const char* const base[4] = {reinterpret_cast<const char*>(bvh.aabb_nodes.data()),
+                               reinterpret_cast<const char*>(bvh.obb_nodes.data()),
+                               reinterpret_cast<const char*>(bvh.quant_nodes.data()),
+                               Boxes ? reinterpret_cast<const char*>(bvh.leaf_boxes.data())
+                                     : reinterpret_cast<const char*>(bvh.leaf_refs.data())};
+  static constexpr unsigned kShift[4] = {3, 3, 3, 7};
+  static constexpr unsigned kStride[4] = {sizeof(AABBNode4), sizeof(OBBNode4), sizeof(QuantNode4),
+                                          Boxes ? 6u : unsigned(sizeof(SegmentRef))};
+  auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
+    const unsigned t = unsigned(c.bits & 3u);  // empty children are never pushed
+    const char* p = base[t] + (c.bits >> kShift[t]) * kStride[t];
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + 128);
+  };
   auto needs_frame = [](NodeRef c) {
     return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
@@ -201,6 +219,7 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
         for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
       for (int i = f.n - 1; i > 0; --i) {
         const int c = order[i];
+        prefetch_node(f.ref[c]);
         if (needs_frame(f.ref[c])) frames.put(sp, f.frame[c]);
         stack.put(sp++, {f.ref[c], f.entry[c]});
       }
