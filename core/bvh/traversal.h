@@ -195,7 +195,9 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
           if constexpr (Count) counters.piece_tests += pieces;
         };
         if constexpr (Boxes) {
-          // Only the segments whose box the ray enters.
+          // Only the segments whose box the ray enters; their references
+          // asked for while the boxes are tested.
+          __builtin_prefetch(refs);
           const uint8_t* codes = bvh.leaf_boxes.data() + 6 * ref.leaf_first();
           const LeafRay l = as_leaf_ray(frame);
           const unsigned todo = Simd ? leaf_box_mask(codes, count, l, r.ray.tnear, tfar)
