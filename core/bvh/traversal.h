@@ -203,6 +203,7 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
           const unsigned todo = Simd ? leaf_box_mask(codes, count, l, r.ray.tnear, tfar)
                                      : leaf_box_mask_scalar(codes, count, l, r.ray.tnear, tfar);
           if constexpr (Count) counters.segment_loads += unsigned(__builtin_popcount(todo));
+          for (unsigned m = todo; m; m &= m - 1) __builtin_prefetch(curves + refs[__builtin_ctz(m)].curve());
           for (unsigned m = todo; m; m &= m - 1) test(unsigned(__builtin_ctz(m)));
         } else {
           if constexpr (Count) counters.segment_loads += count;
