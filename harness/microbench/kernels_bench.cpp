@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "core/bvh/leaf_boxes.h"
 #include "core/bvh/node_tests.h"
 #include "core/hair/generate.h"
 #include "core/intersect/line_pieces_simd.h"
@@ -84,6 +85,34 @@ BENCHMARK(BM_ObbNode4<true>)->Name("node/obb4/simd");
 BENCHMARK(BM_QuantNode4<false>)->Name("node/quant4/scalar");
 BENCHMARK(BM_QuantNode4<true>)->Name("node/quant4/simd");
 
+/// A boxed leaf of 16 segments (leaf_boxes.h): boxes of 40 codes a side
+/// spread over the grid, rays through the grid.
+template <bool Simd>
+void BM_LeafBoxes16(benchmark::State& state) {
+  constexpr unsigned n = 16;
+  Rng rng(5, 1);
+  uint8_t q[6 * n + 8] = {};
+  for (unsigned k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) {
+      q[a * n + k] = uint8_t(rng.below(200));
+      q[(3 + a) * n + k] = uint8_t(q[a * n + k] + 40);
+    }
+  std::vector<LeafRay> rays;
+  for (int i = 0; i < 1024; ++i) {
+    Vec3f o{rng.uniform(0, 255), rng.uniform(0, 255), -300}, d = Vec3f{rng.uniform(0, 255), rng.uniform(0, 255), 255} - o;
+    rays.push_back({{o.x, o.y, o.z}, {1 / d.x, 1 / d.y, 1 / d.z}});
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    const LeafRay& l = rays[i++ & 1023];
+    unsigned m = Simd ? leaf_box_mask(q, n, l, 0.0f, 1e30f) : leaf_box_mask_scalar(q, n, l, 0.0f, 1e30f);
+    benchmark::DoNotOptimize(m);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * n);
+}
+BENCHMARK(BM_LeafBoxes16<false>)->Name("leaf/boxes16/scalar");
+BENCHMARK(BM_LeafBoxes16<true>)->Name("leaf/boxes16/simd");
+
 /// The 8 pieces of a whole curve (L = 3) against rays that pass near it.
 template <bool Simd>
 void BM_Pieces(benchmark::State& state) {
@@ -121,17 +150,18 @@ const ModelScene& model_scene() {
   return s;
 }
 
-VariantParams params(const std::string& variant, const std::string& kernel) {
+VariantParams params(const std::string& variant, const std::string& kernel, bool boxed = false) {
   VariantParams p;
   if (find_variant(variant).uses_theta) p.theta = 0.025f;
   if (!kernel.empty()) p.options["kernel"] = kernel;
+  if (boxed) p.options["leaf"] = "boxes", p.leaf_size = 16;
   return p;
 }
 
-void BM_Trace(benchmark::State& state, std::string variant, std::string kernel) {
+void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, bool boxed) {
   const ModelScene& s = model_scene();
   std::unique_ptr<Variant> v = find_variant(variant).make();
-  v->build(s.curves, params(variant, kernel));
+  v->build(s.curves, params(variant, kernel, boxed));
   std::vector<Hit> hits(s.rays.size());
   for (auto _ : state) v->trace(s.rays, hits);
   state.SetItemsProcessed(int64_t(state.iterations() * s.rays.size()));
@@ -152,11 +182,15 @@ void BM_Build(benchmark::State& state, std::string variant) {
 int register_model_benchmarks() {
   for (const char* v : {"aabb-b", "woop-b", "aabb-bt", "woop-bt", "quant-bt", "embree"}) {
     bool ours = std::string(v) != "embree";
-    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "")
+    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "", false)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
-    if (ours)
-      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar")
+    if (ours) {
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar", false)
           ->Unit(benchmark::kMillisecond)->UseRealTime();
+      // Boxed leaves of up to 16 segments (option leaf = boxes).
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "-boxes16/simd").c_str(), BM_Trace, v, "", true)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
+    }
     benchmark::RegisterBenchmark((std::string("build/") + v).c_str(), BM_Build, v)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
   }
