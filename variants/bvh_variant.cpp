@@ -26,10 +26,10 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   simd_ = kernel == "simd";
   report_.extra["kernel"] = simd_ && kSimdPieces ? "simd" : "scalar";
   std::string leaf = option_value(info, params.options, "leaf").get<std::string>();
-  if (leaf != "refs" && leaf != "boxes")
-    throw Error(name_ + ": option leaf is '" + leaf + "'; known: refs, boxes");
+  if (leaf != "refs" && leaf != "boxes" && leaf != "obbs")
+    throw Error(name_ + ": option leaf is '" + leaf + "'; known: refs, boxes, obbs");
   LayoutConfig layout = comp_.layout;
-  layout.leaf_boxes = leaf == "boxes";
+  layout.leaf = leaf == "boxes" ? LeafLayout::boxes : (leaf == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
   report_.extra["leaf"] = leaf;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
@@ -103,7 +103,8 @@ std::vector<VariantOption> bvh_variant_options() {
            "Both give the same hits bit for bit"},
           {"leaf", "string", "\"refs\"",
            "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
-           "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded"}};
+           "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
+           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 21 B)"}};
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

@@ -28,14 +28,24 @@ struct MemoryBytes {
   uint64_t total() const { return aabb + quant + obb + leaf + curves + bvh_unsplit; }
 };
 
+/// What a leaf holds beside its segment references (leaf_boxes.h): nothing
+/// (the paper's leaves), an 8-bit box per segment in the leaf's frame, or an
+/// oriented box per segment (8-bit rotation, 16-bit bounds). Our extensions.
+enum class LeafLayout : uint8_t { refs, boxes, obbs };
+/// Bytes per segment reference of a leaf layout's codes.
+inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
+  return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 21u : 0u);
+}
+
 struct Bvh {
   std::vector<AABBNode4> aabb_nodes;
   std::vector<OBBNode4> obb_nodes;
   std::vector<QuantNode4> quant_nodes;
   std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
-  /// Boxed leaves only (leaf_boxes.h): 6 codes per reference, a leaf's at
-  /// 6·leaf_first, structure of arrays; 8 bytes of padding at the end. Empty
-  /// for the paper's layouts.
+  LeafLayout leaf_layout = LeafLayout::refs;
+  /// Boxed leaves only (leaf_boxes.h): leaf_code_bytes per reference, a
+  /// leaf's at that times leaf_first, structure of arrays; 16 bytes of
+  /// padding at the end. Empty for the paper's layouts.
   std::vector<uint8_t> leaf_boxes;
   std::shared_ptr<const std::vector<Curve>> curves;
   /// curve_ids[i]: the model's index of curves[i], which hits report.

@@ -2,6 +2,8 @@
 
 #include "core/bvh/build_prim.h"
 
+#include <limits>
+
 namespace hb {
 
 void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
@@ -17,6 +19,64 @@ void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const Segment
       const float hi = grid_coord((b.upper[a] - f.box.lower[a]) * s[a]);
       out[a * n + k] = uint8_t(std::clamp(std::floor(lo) - 1.0f, 0.0f, 255.0f));
       out[(3 + a) * n + k] = uint8_t(std::clamp(std::ceil(hi) + 1.0f, 0.0f, 255.0f));
+    }
+  }
+}
+
+}  // namespace hb
+
+namespace hb {
+
+void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
+                      uint8_t* out) {
+  const size_t n = refs.size();
+  const Vec3f s = unit_scale(f.box);
+  const Vec3f grid_scale = s * kLeafGridScale;  // grid units per frame unit, per axis
+  uint8_t* out16 = out + 9 * n;
+  auto put16 = [&](size_t i, float v) {
+    const int16_t x = int16_t(std::clamp(v, -32768.0f, 32767.0f));
+    std::memcpy(out16 + 2 * i, &x, sizeof x);
+  };
+  for (size_t k = 0; k < n; ++k) {
+    // The segment's control points (blossomed from the curve's, in the frame)
+    // and its largest radius, in grid coordinates.
+    const Curve& c = curves[refs[k].curve()];
+    Vec4f p[4];
+    for (int j = 0; j < 4; ++j) p[j] = Vec4f(f.frame.to_local(c.cp[j].xyz()), c.cp[j].w);
+    Vec4f q[4] = {p[0], p[1], p[2], p[3]};
+    if (refs[k].level() != 0) {
+      const auto& m = segment_weights(refs[k]);
+      for (int i = 0; i < 4; ++i) q[i] = p[0] * m[0][i] + p[1] * m[1][i] + p[2] * m[2][i] + p[3] * m[3][i];
+    }
+    Vec3f g[4];
+    float radius = 0.0f;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3f local = q[i].xyz();
+      for (int a = 0; a < 3; ++a) g[i][a] = grid_coord((local[a] - f.box.lower[a]) * s[a]);
+      radius = std::max(radius, q[i].w);
+    }
+    // The segment's own frame in the grid, z along c3 − c0, coded in 8 bits.
+    const Frame own = Frame::from_z(g[3] - g[0]);
+    const Vec3f rows[3] = {own.vx, own.vy, own.vz};
+    float rot[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int a = 0; a < 3; ++a) {
+        const int8_t code = int8_t(std::clamp(std::lround(rows[r][a] * kObbRotationScale), -127l, 127l));
+        out[(3 * r + a) * n + k] = uint8_t(code);
+        rot[r][a] = float(code) * (1.0f / kObbRotationScale);  // as traversal decodes it
+      }
+    for (int r = 0; r < 3; ++r) {
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (const Vec3f& v : g) {
+        const float x = (rot[r][0] * v.x + rot[r][1] * v.y) + rot[r][2] * v.z;
+        lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+      // The tube's half-width along the row (a ball of the radius is an
+      // ellipsoid in the grid), and one grid unit of margin.
+      const Vec3f w{rot[r][0] * grid_scale.x, rot[r][1] * grid_scale.y, rot[r][2] * grid_scale.z};
+      const float half = radius * std::sqrt(dot(w, w)) * (1.0f + 0x1p-16f) + 1.0f;
+      put16(r * n + k, std::floor((lo - half) * kObbBoundScale));
+      put16((3 + r) * n + k, std::ceil((hi + half) * kObbBoundScale));
     }
   }
 }

@@ -1,10 +1,12 @@
 // Boxed leaves, our extension beside the paper's layouts: every segment of a
-// leaf gets an 8-bit box in the leaf's frame, the box its parent node tests
-// for the leaf (axis aligned under AABB and quantized nodes, oriented under
-// OBB nodes). A leaf visit tests all its segments' boxes at once and loads
-// only the curves whose box the ray enters. Embree's curve leaves do the same
-// with a per-curve oriented box quantized relative to the leaf (curveNi.h).
-// 6 bytes per segment, beside its 8-byte reference.
+// leaf gets a box in the leaf's frame, the box its parent node tests for the
+// leaf (axis aligned under AABB and quantized nodes, oriented under OBB
+// nodes). A leaf visit tests all its segments' boxes at once and loads only
+// the curves whose box the ray enters. Two kinds (LeafLayout):
+//   boxes  an 8-bit axis-aligned box in the leaf's grid, 6 bytes per segment;
+//   obbs   an oriented box: an 8-bit rotation (the segment's own frame in the
+//          grid) and 16-bit bounds in it, 21 bytes per segment, as Embree's
+//          curve leaves keep one per curve (curveNi.h).
 //
 // The grid: a frame's unit coordinate u (0 … 1 across the parent's box) is
 // g = 251·u + 2, so codes 0 … 255 reach 2/251 beyond the box on either side.
@@ -17,15 +19,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <span>
 
 #include "core/bvh/build_tree.h"
+#include "core/bvh/bvh.h"
 #include "core/bvh/node_tests.h"
 
 namespace hb {
 
 inline constexpr float kLeafGridScale = 251.0f;
 inline constexpr float kLeafGridOffset = 2.0f;
+/// Oriented boxes: rotation entries are int8 / 127, bounds int16 / 32 grid units.
+inline constexpr float kObbRotationScale = 127.0f;
+inline constexpr float kObbBoundScale = 32.0f;
+/// Bytes past a leaf's codes that the 8-wide tests may read (Bvh::leaf_boxes
+/// is padded by this much).
+inline constexpr unsigned kLeafCodePadding = 16;
 
 /// 1 / extent of a box along each axis, extents widened so the map onto the
 /// unit box stays invertible. OBB nodes' matrices (obb_to_unit_box) and the
@@ -77,6 +87,15 @@ template <bool Simd>
 void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
                        uint8_t* out);
 
+/// Oriented boxes of segments refs[0 … n) in the grid of frame `f`, written
+/// structure of arrays: out[j·n + k] is entry j (row major) of segment k's
+/// rotation (int8), then from out + 9n the int16 bounds, lower x, y, z and
+/// upper x, y, z, at (c·n + k)·2 bytes. The rotation's rows are the segment's
+/// own frame in the grid (z along c3 − c0); the bounds are taken with the
+/// rotation as decoded, so they hold the segment whatever its rounding.
+void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
+                      uint8_t* out);
+
 /// Bit k set when the ray enters segment k's box closer than tfar: the
 /// reference. `q` points at the leaf's 6·n codes.
 inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
@@ -89,13 +108,92 @@ inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
   return mask;
 }
 
+namespace detail {
+/// The ray's direction in the leaf's grid, from the inverse the frame keeps.
+inline void leaf_ray_dir(const LeafRay& l, float (&d)[3]) {
+  for (int a = 0; a < 3; ++a) d[a] = 1.0f / l.rd[a];
+}
+inline float obb_bound(const uint8_t* q16, unsigned i) {
+  int16_t v;
+  std::memcpy(&v, q16 + 2 * i, sizeof v);
+  return float(v) * (1.0f / kObbBoundScale);
+}
+}  // namespace detail
+
+/// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 21·n codes.
+inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
+  float d[3];
+  detail::leaf_ray_dir(l, d);
+  const uint8_t* q16 = q + 9 * n;
+  unsigned mask = 0;
+  for (unsigned k = 0; k < n; ++k) {
+    float t0[3], t1[3];
+    for (int row = 0; row < 3; ++row) {
+      auto m = [&](int col) { return float(int8_t(q[(3 * row + col) * n + k])) * (1.0f / kObbRotationScale); };
+      const float o = (m(0) * l.o[0] + m(1) * l.o[1]) + m(2) * l.o[2];
+      const float id = 1.0f / ((m(0) * d[0] + m(1) * d[1]) + m(2) * d[2]);
+      t0[row] = (detail::obb_bound(q16, row * n + k) - o) * id;
+      t1[row] = (detail::obb_bound(q16, (3 + row) * n + k) - o) * id;
+    }
+    float entry;
+    if (detail::slab(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar, entry)) mask |= 1u << k;
+  }
+  return mask;
+}
+
 #if defined(__AVX2__)
-/// leaf_box_mask_scalar eight segments per step, the same operations per lane.
-/// Reads up to 7 bytes past the leaf's codes (Bvh::leaf_boxes is padded).
-[[gnu::always_inline]] inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
-                                                     float tfar) {
+namespace detail {
+/// detail::slab in eight lanes; returns the lanes that pass.
+[[gnu::always_inline]] inline unsigned slab8(__m256 t0x, __m256 t1x, __m256 t0y, __m256 t1y, __m256 t0z, __m256 t1z,
+                                             float tnear, float tfar) {
   auto smin = [](__m256 a, __m256 b) { return _mm256_min_ps(b, a); };
   auto smax = [](__m256 a, __m256 b) { return _mm256_max_ps(b, a); };
+  const __m256 lo = smax(smax(_mm256_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
+  const __m256 hi = smin(smin(_mm256_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
+  const __m256 ok = _mm256_or_ps(_mm256_cmp_ps(lo, _mm256_mul_ps(hi, _mm256_set1_ps(kSlabSlack)), _CMP_LE_OQ),
+                                 _mm256_cmp_ps(lo, hi, _CMP_LE_OQ));
+  return unsigned(_mm256_movemask_ps(ok));
+}
+}  // namespace detail
+
+/// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
+[[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
+                                                     float tfar) {
+  float d[3];
+  detail::leaf_ray_dir(l, d);
+  const uint8_t* q16 = q + 9 * n;
+  unsigned mask = 0;
+  for (unsigned k0 = 0; k0 < n; k0 += 8) {
+    auto m = [&](int j) {
+      const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + j * n + k0));
+      return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(b)), _mm256_set1_ps(1.0f / kObbRotationScale));
+    };
+    auto bound = [&](unsigned c) {
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q16 + 2 * (c * n + k0)));
+      return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(b)), _mm256_set1_ps(1.0f / kObbBoundScale));
+    };
+    __m256 t0[3], t1[3];
+    for (int row = 0; row < 3; ++row) {
+      const __m256 m0 = m(3 * row), m1 = m(3 * row + 1), m2 = m(3 * row + 2);
+      const __m256 o = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, _mm256_set1_ps(l.o[0])),
+                                                   _mm256_mul_ps(m1, _mm256_set1_ps(l.o[1]))),
+                                     _mm256_mul_ps(m2, _mm256_set1_ps(l.o[2])));
+      const __m256 dd = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, _mm256_set1_ps(d[0])),
+                                                    _mm256_mul_ps(m1, _mm256_set1_ps(d[1]))),
+                                      _mm256_mul_ps(m2, _mm256_set1_ps(d[2])));
+      const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), dd);
+      t0[row] = _mm256_mul_ps(_mm256_sub_ps(bound(unsigned(row)), o), id);
+      t1[row] = _mm256_mul_ps(_mm256_sub_ps(bound(unsigned(3 + row)), o), id);
+    }
+    mask |= detail::slab8(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar) << k0;
+  }
+  return mask & ((1u << n) - 1u);
+}
+
+/// leaf_box_mask_scalar eight segments per step, the same operations per lane.
+/// Reads up to 7 bytes past the leaf's codes (kLeafCodePadding).
+[[gnu::always_inline]] inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
+                                                     float tfar) {
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
     auto t = [&](int c, int a) {
@@ -103,12 +201,7 @@ inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
       const __m256 v = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(codes));
       return _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(l.o[a])), _mm256_set1_ps(l.rd[a]));
     };
-    const __m256 t0x = t(0, 0), t1x = t(3, 0), t0y = t(1, 1), t1y = t(4, 1), t0z = t(2, 2), t1z = t(5, 2);
-    const __m256 lo = smax(smax(_mm256_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
-    const __m256 hi = smin(smin(_mm256_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
-    const __m256 ok = _mm256_or_ps(_mm256_cmp_ps(lo, _mm256_mul_ps(hi, _mm256_set1_ps(detail::kSlabSlack)), _CMP_LE_OQ),
-                                   _mm256_cmp_ps(lo, hi, _CMP_LE_OQ));
-    mask |= unsigned(_mm256_movemask_ps(ok)) << k0;
+    mask |= detail::slab8(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar) << k0;
   }
   return mask & ((1u << n) - 1u);
 }
@@ -116,6 +209,20 @@ inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
   return leaf_box_mask_scalar(q, n, l, tnear, tfar);
 }
+inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
+  return leaf_obb_mask_scalar(q, n, l, tnear, tfar);
+}
 #endif
+
+/// The segments of a leaf whose box the ray enters, for either kind of box.
+template <LeafLayout Leaf, bool Simd>
+[[gnu::always_inline]] inline unsigned leaf_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
+                                                 float tfar) {
+  static_assert(Leaf != LeafLayout::refs);
+  if constexpr (Leaf == LeafLayout::boxes)
+    return Simd ? leaf_box_mask(q, n, l, tnear, tfar) : leaf_box_mask_scalar(q, n, l, tnear, tfar);
+  else
+    return Simd ? leaf_obb_mask(q, n, l, tnear, tfar) : leaf_obb_mask_scalar(q, n, l, tnear, tfar);
+}
 
 }  // namespace hb

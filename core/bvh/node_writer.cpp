@@ -105,11 +105,14 @@ class Writer {
     if (c.count == 0) return NodeRef{};
     uint64_t first = bvh_.leaf_refs.size();
     for (uint32_t i = 0; i < c.count; ++i) bvh_.leaf_refs.push_back(tree_.prims[c.index + i]);
-    if (layout_.leaf_boxes) {
+    if (layout_.leaf != LeafLayout::refs) {
       // Coded while the references still name the model's curves.
-      bvh_.leaf_boxes.resize(6 * (first + c.count));
-      encode_leaf_boxes(curves_, std::span(bvh_.leaf_refs).subspan(first, c.count), frame,
-                        bvh_.leaf_boxes.data() + 6 * first);
+      const unsigned bytes = leaf_code_bytes(layout_.leaf);
+      bvh_.leaf_boxes.resize(bytes * (first + c.count));
+      const auto refs = std::span(bvh_.leaf_refs).subspan(first, c.count);
+      uint8_t* out = bvh_.leaf_boxes.data() + bytes * first;
+      if (layout_.leaf == LeafLayout::boxes) encode_leaf_boxes(curves_, refs, frame, out);
+      else encode_leaf_obbs(curves_, refs, frame, out);
     }
     return NodeRef::leaf(first, c.count);
   }
@@ -150,8 +153,9 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
   bvh.root = Writer(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
-  // leaf_box_mask reads up to 7 bytes past a leaf's codes.
-  if (layout.leaf_boxes) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + 8, 0);
+  // The 8-wide box tests read up to 14 bytes past a leaf's codes.
+  bvh.leaf_layout = layout.leaf;
+  if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
   bvh.obb_nodes.shrink_to_fit();

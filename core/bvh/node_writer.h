@@ -12,9 +12,9 @@ namespace hb {
 struct LayoutConfig {
   /// Store AABB nodes whose parent is an AABB node as QuantNode4 (Algorithm 2).
   bool quantize = false;
-  /// Give every segment an 8-bit box in its leaf's frame (leaf_boxes.h), our
+  /// Give every segment a box in its leaf's frame (leaf_boxes.h), our
   /// extension; the paper's leaves hold references only.
-  bool leaf_boxes = false;
+  LeafLayout leaf = LeafLayout::refs;
 };
 
 /// Writes the nodes depth first from the root, children in order, so the

@@ -92,13 +92,15 @@ inline constexpr int kTraversalStackSize = 256;
 namespace detail {
 
 /// The loop of traverse(), for hierarchies with (Quant) or without quantized
-/// nodes, and with (Boxes) or without boxed leaves: only those keep frames,
+/// nodes, and with boxed leaves (Leaf) or the paper's: only those keep frames,
 /// so the others skip all work for them. It descends into the nearest child
 /// directly and pushes the others far to near. A stack entry is 16 bytes;
 /// frames go to a parallel array.
-template <bool Count, bool Simd, bool Quant, bool Boxes>
+template <bool Count, bool Simd, bool Quant, LeafLayout Leaf>
 void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
+  constexpr bool Boxes = Leaf != LeafLayout::refs;
+  constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
   // Pushed children are asked for at once, so their loads overlap the work
   // before they are popped: where a reference's node begins, by type (for a
   // leaf, its codes or references), without a branch.
@@ -109,7 +111,7 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
                                      : reinterpret_cast<const char*>(bvh.leaf_refs.data())};
   static constexpr unsigned kShift[4] = {3, 3, 3, 7};
   static constexpr unsigned kStride[4] = {sizeof(AABBNode4), sizeof(OBBNode4), sizeof(QuantNode4),
-                                          Boxes ? 6u : unsigned(sizeof(SegmentRef))};
+                                          Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef))};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
     const unsigned t = unsigned(c.bits & 3u);  // empty children are never pushed
     const char* p = base[t] + (c.bits >> kShift[t]) * kStride[t];
@@ -198,10 +200,8 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
           // Only the segments whose box the ray enters; their references
           // asked for while the boxes are tested.
           __builtin_prefetch(refs);
-          const uint8_t* codes = bvh.leaf_boxes.data() + 6 * ref.leaf_first();
-          const LeafRay l = as_leaf_ray(frame);
-          const unsigned todo = Simd ? leaf_box_mask(codes, count, l, r.ray.tnear, tfar)
-                                     : leaf_box_mask_scalar(codes, count, l, r.ray.tnear, tfar);
+          const uint8_t* codes = bvh.leaf_boxes.data() + kCodeBytes * ref.leaf_first();
+          const unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar);
           if constexpr (Count) counters.segment_loads += unsigned(__builtin_popcount(todo));
           for (unsigned m = todo; m; m &= m - 1) __builtin_prefetch(curves + refs[__builtin_ctz(m)].curve());
           for (unsigned m = todo; m; m &= m - 1) test(unsigned(__builtin_ctz(m)));
@@ -250,13 +250,14 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
 /// scalar reference's hits bit for bit (tests/variants checks it).
 template <bool Count, bool Simd = true>
 void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
-  const bool quant = !bvh.quant_nodes.empty(), boxes = !bvh.leaf_boxes.empty();
-  if (!boxes) {
-    if (!quant) detail::traverse_layout<Count, Simd, false, false>(bvh, r, hit, counters);
-    else detail::traverse_layout<Count, Simd, true, false>(bvh, r, hit, counters);
-  } else {
-    if (!quant) detail::traverse_layout<Count, Simd, false, true>(bvh, r, hit, counters);
-    else detail::traverse_layout<Count, Simd, true, true>(bvh, r, hit, counters);
+  auto run = [&]<LeafLayout Leaf>() {
+    if (bvh.quant_nodes.empty()) detail::traverse_layout<Count, Simd, false, Leaf>(bvh, r, hit, counters);
+    else detail::traverse_layout<Count, Simd, true, Leaf>(bvh, r, hit, counters);
+  };
+  switch (bvh.leaf_layout) {
+    case LeafLayout::refs: run.template operator()<LeafLayout::refs>(); break;
+    case LeafLayout::boxes: run.template operator()<LeafLayout::boxes>(); break;
+    case LeafLayout::obbs: run.template operator()<LeafLayout::obbs>(); break;
   }
 }
 

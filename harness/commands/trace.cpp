@@ -38,8 +38,9 @@ void add_trace(CLI::App& app) {
   sub->add_option("--max-isa", args->max_isa, "embree only: cap Embree's ISA (sse2, sse4.2, avx, avx2, ...)");
   sub->add_flag("--packets", args->packets, "embree only: trace 8-ray packets (rtcIntersect8)");
   sub->add_option("--leaf", args->leaf,
-                  "our BVH variants only: refs (the paper's leaves, the default) or boxes (every segment also "
-                  "gets an 8-bit box in its leaf's frame; `hairbench variants` says more)");
+                  "our BVH variants only: refs (the paper's leaves, the default), boxes (every segment also "
+                  "gets an 8-bit box in its leaf's frame) or obbs (an oriented box per segment); "
+                  "`hairbench variants` says more");
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");

@@ -1,9 +1,11 @@
-// Boxed leaves (core/bvh/leaf_boxes.h): the codes hold every segment with a
-// code of margin, the frames traversal derives for a leaf (from an AABB
-// parent and from an OBB parent) find the segments a ray passes through, and
-// the 8-wide test decides as the scalar one.
+// Boxed leaves (core/bvh/leaf_boxes.h), axis aligned and oriented: the codes
+// hold every segment with a grid unit of margin, the frames traversal derives
+// for a leaf (from an AABB parent and from an OBB parent) find the segments a
+// ray passes through, and the 8-wide tests decide as the scalar ones.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/bvh/build_prim.h"
@@ -34,20 +36,80 @@ Leaf random_leaf(Rng& rng, unsigned n, bool oriented) {
   return l;
 }
 
-std::vector<uint8_t> codes_of(const Leaf& l) {
-  std::vector<uint8_t> q(6 * l.refs.size() + 8, 0);
-  encode_leaf_boxes(l.curves, l.refs, l.frame, q.data());
+std::vector<uint8_t> codes_of(const Leaf& l, LeafLayout layout = LeafLayout::boxes) {
+  std::vector<uint8_t> q(leaf_code_bytes(layout) * l.refs.size() + kLeafCodePadding, 0);
+  if (layout == LeafLayout::boxes) encode_leaf_boxes(l.curves, l.refs, l.frame, q.data());
+  else encode_leaf_obbs(l.curves, l.refs, l.frame, q.data());
   return q;
 }
 
-TEST(LeafBoxes, CodesHoldEveryPointOfTheSegmentWithAMargin) {
-  Rng rng(5);
-  double width = 0;
-  size_t boxes = 0;
+/// Grid coordinates of a point of a leaf's frame.
+Vec3f grid_of(const Leaf& l, Vec3f world) {
+  const Vec3f s = unit_scale(l.frame.box), local = l.frame.frame.to_local(world);
+  return {grid_coord((local.x - l.frame.box.lower.x) * s.x), grid_coord((local.y - l.frame.box.lower.y) * s.y),
+          grid_coord((local.z - l.frame.box.lower.z) * s.z)};
+}
+
+/// f(trial, n, leaf, codes) for 400 random leaves of 1 … 16 segments, two in
+/// three in an oriented frame.
+template <class F>
+void for_random_leaves(uint64_t seed, LeafLayout layout, F f) {
+  Rng rng(seed);
   for (int trial = 0; trial < 400; ++trial) {
     const unsigned n = 1 + rng.below(16);
     const Leaf l = random_leaf(rng, n, trial % 3 != 0);
-    const std::vector<uint8_t> q = codes_of(l);
+    f(trial, n, l, codes_of(l, layout));
+  }
+}
+
+TEST(LeafBoxes, OrientedCodesHoldEveryPointOfTheSegmentWithAMargin) {
+  // Along each row of the decoded rotation, the points of the segment's tube
+  // (a ball of its radius is an ellipsoid in the grid) lie a grid unit inside
+  // the bounds.
+  double slack = 0;
+  size_t rows = 0;
+  for_random_leaves(6, LeafLayout::obbs, [&](int trial, unsigned n, const Leaf& l, const std::vector<uint8_t>& q) {
+    const Vec3f gs = unit_scale(l.frame.box) * kLeafGridScale;
+    for (unsigned k = 0; k < n; ++k) {
+      const SegmentRef r = l.refs[k];
+      for (int row = 0; row < 3; ++row) {
+        Vec3f m;
+        for (int a = 0; a < 3; ++a) m[a] = float(int8_t(q[(3 * row + a) * n + k])) / kObbRotationScale;
+        int16_t lo, hi;
+        std::memcpy(&lo, &q[9 * n + 2 * (row * n + k)], 2);
+        std::memcpy(&hi, &q[9 * n + 2 * ((3 + row) * n + k)], 2);
+        const float width = std::sqrt(m.x * m.x * gs.x * gs.x + m.y * m.y * gs.y * gs.y + m.z * m.z * gs.z * gs.z);
+        float plo = INFINITY, phi = -INFINITY;
+        for (int i = 0; i <= 64; ++i) {
+          const Vec4f p = eval(l.curves[r.curve()], r.u0() + (r.u1() - r.u0()) * float(i) / 64.0f);
+          const float x = dot(m, grid_of(l, p.xyz()));
+          const float w = p.w * width;
+          EXPECT_LE(float(lo) / kObbBoundScale, x - w - 0.99f) << "trial " << trial << " segment " << k << " row " << row;
+          EXPECT_GE(float(hi) / kObbBoundScale, x + w + 0.99f) << "trial " << trial << " segment " << k << " row " << row;
+          plo = std::min(plo, x - w), phi = std::max(phi, x + w);
+        }
+        // The definition's extent: the segment's control points (its hull)
+        // and its largest radius, along the row.
+        const Curve sc = segment_curve(l.curves[r.curve()], r);
+        float hlo = INFINITY, hhi = -INFINITY;
+        for (const Vec4f& p : sc.cp) {
+          const float x = dot(m, grid_of(l, p.xyz()));
+          hlo = std::min(hlo, x), hhi = std::max(hhi, x);
+        }
+        slack += (float(hi) - float(lo)) / kObbBoundScale - (hhi - hlo + 2.0f * max_radius(sc) * width);
+        ++rows;
+      }
+    }
+  });
+  // Tight besides the margin: the bounds exceed the hull and radius along
+  // each row by the two grid units of margin and their rounding, no more.
+  EXPECT_LT(slack / double(rows), 2.2);
+}
+
+TEST(LeafBoxes, CodesHoldEveryPointOfTheSegmentWithAMargin) {
+  double width = 0;
+  size_t boxes = 0;
+  for_random_leaves(5, LeafLayout::boxes, [&](int trial, unsigned n, const Leaf& l, const std::vector<uint8_t>& q) {
     const Vec3f s = unit_scale(l.frame.box);
     for (unsigned k = 0; k < n; ++k) {
       const SegmentRef r = l.refs[k];
@@ -68,7 +130,7 @@ TEST(LeafBoxes, CodesHoldEveryPointOfTheSegmentWithAMargin) {
       for (int a = 0; a < 3; ++a) width += q[(3 + a) * n + k] - q[a * n + k];
       ++boxes;
     }
-  }
+  });
   // Boxes of one segment among up to sixteen are well inside their frame's
   // 255 codes: the codes say something.
   EXPECT_LT(width / double(3 * boxes), 160.0);
@@ -87,6 +149,7 @@ Ray ray_through(Rng& rng, const Leaf& l, unsigned k) {
 
 TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
   Rng rng(9);
+  size_t entered = 0, entered_oriented = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     const bool oriented = trial % 2 == 0;
     const unsigned n = 1 + rng.below(16);
@@ -117,10 +180,17 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
     EXPECT_EQ(mask, leaf_box_mask_scalar(q.data(), n, lr, r.ray.tnear, r.ray.tfar));
     // Beyond the segment's box, nothing: a ray that ends before it.
     EXPECT_FALSE(leaf_box_mask(q.data(), n, lr, r.ray.tnear, -1.0f)) << "tfar below tnear";
+    // The same for the oriented boxes, which cull more.
+    const std::vector<uint8_t> qo = codes_of(l, LeafLayout::obbs);
+    const unsigned omask = leaf_obb_mask(qo.data(), n, lr, r.ray.tnear, r.ray.tfar);
+    EXPECT_TRUE(omask >> k & 1) << "trial " << trial << (oriented ? " (OBB frame)" : " (AABB frame), oriented boxes");
+    EXPECT_EQ(omask, leaf_obb_mask_scalar(qo.data(), n, lr, r.ray.tnear, r.ray.tfar));
+    entered += unsigned(__builtin_popcount(mask)), entered_oriented += unsigned(__builtin_popcount(omask));
   }
+  EXPECT_LT(entered_oriented, entered) << "oriented boxes are the tighter";
 }
 
-TEST(LeafBoxes, EightWideTestDecidesAsTheScalarOne) {
+TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
   Rng rng(13);
   const float inf = std::numeric_limits<float>::infinity();
   size_t taken = 0, total = 0;
@@ -141,6 +211,18 @@ TEST(LeafBoxes, EightWideTestDecidesAsTheScalarOne) {
       if (rng.below(16) == 0) l.o[a] = float(q[a * n]);  // on a box's face
     }
     const float tfar = rng.below(3) == 0 ? inf : rng.uniform(0.0f, 400.0f);
+    // Oriented boxes from random codes: any rotation, bounds around the grid.
+    std::vector<uint8_t> qo(21 * n + kLeafCodePadding);
+    for (auto& x : qo) x = uint8_t(rng.below(256));
+    for (unsigned k = 0; k < n; ++k)
+      for (int row = 0; row < 3; ++row) {
+        int16_t a = int16_t(rng.uniform(-100, 400) * kObbBoundScale), b = int16_t(rng.uniform(-100, 400) * kObbBoundScale);
+        const int16_t lo = std::min(a, b), hi = std::max(a, b);
+        std::memcpy(&qo[9 * n + 2 * (row * n + k)], &lo, 2);
+        std::memcpy(&qo[9 * n + 2 * ((3 + row) * n + k)], &hi, 2);
+      }
+    ASSERT_EQ(leaf_obb_mask(qo.data(), n, l, 0.0f, tfar), leaf_obb_mask_scalar(qo.data(), n, l, 0.0f, tfar))
+        << "trial " << trial << ", " << n << " oriented boxes";
     const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar);
     ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar)) << "trial " << trial << ", " << n << " boxes";
     ASSERT_EQ(simd >> n, 0u) << "a lane beyond the leaf";

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <map>
 
+#include "core/bvh/leaf_boxes.h"
 #include "core/error.h"
 #include "core/hair/generate.h"
 #include "core/hair/load.h"
@@ -143,7 +144,8 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
     EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
     // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
-    EXPECT_EQ(b.leaf_boxes.size(), c.leaf == "boxes" ? 6 * b.leaf_refs.size() + 8 : 0u);
+    const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 21 : 0);
+    EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * b.leaf_refs.size() + kLeafCodePadding : 0u);
     EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
     // The curves in leaf order: a permutation of the model's, first reached in
     // leaf order.
@@ -198,6 +200,9 @@ INSTANTIATE_TEST_SUITE_P(OurVariants, VariantTest, ::testing::ValuesIn(cases(tru
 INSTANTIATE_TEST_SUITE_P(BoxedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "boxes", 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(BoxedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy"}, "boxes", 16)), case_name);
 INSTANTIATE_TEST_SUITE_P(BoxedLeaves1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "boxes", 1)), case_name);
+INSTANTIATE_TEST_SUITE_P(OrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(OrientedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy"}, "obbs", 16)), case_name);
+INSTANTIATE_TEST_SUITE_P(OrientedLeaves3, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "obbs", 3)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
