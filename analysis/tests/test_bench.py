@@ -61,4 +61,10 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
     pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
     text = bench.report(load(run))
     assert "woop-b-boxes16 (leaf size 16, boxed leaves)" in text, text
+    extra["variant"] = "woop-b-obbs16"
+    extra["options"] = '{"kernel":"simd","leaf":"obbs"}'
+    extra["mrps"] *= 2
+    extra["seconds"] /= 2
+    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+    assert "woop-b-obbs16 (leaf size 16, oriented leaf boxes)" in bench.report(load(run))
 
