@@ -190,8 +190,8 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
         const unsigned count = ref.leaf_count();
         auto test = [&](unsigned k) __attribute__((always_inline)) {
           const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
-          // The hull cull, except behind oriented leaf boxes, which are as
-          // tight (callgrind: −2 % instructions, +3–7 % MRPS without it there).
+          // The hull cull, except behind oriented leaf boxes, which leave it
+          // little to cull (without it there: −2 % instructions, +3–7 % MRPS).
           if (Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) return;
           const SegmentRef seg = refs[k].with_curve(bvh.model_curve(uint32_t(refs[k].curve())));
           unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
