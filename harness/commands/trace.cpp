@@ -40,7 +40,7 @@ void add_trace(CLI::App& app) {
   sub->add_option("--leaf", args->leaf,
                   "our BVH variants only: refs (the paper's leaves, the default), boxes (every segment also "
                   "gets an 8-bit box in its leaf's frame) or obbs (an oriented box per segment); "
-                  "`hairbench variants` says more");
+                  "`hairbench sweep --keys` says more");
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
