@@ -1,9 +1,11 @@
 // Google Benchmark microbenchmarks of the kernels and the builder, scalar
 // reference against SIMD: each node test, the piece test, one full traversal
-// per variant on a mid-size model and each build. Built by the bench preset
+// per variant on a mid-size model (also with boxed and oriented leaf boxes)
+// and each build; the boxed-leaf tests. Built by the bench preset
 // (HAIRBENCH_MICROBENCH); scripts/microbench runs it into results/bench/.
 #include <benchmark/benchmark.h>
 
+#include <cstring>
 #include <memory>
 
 #include "core/bvh/leaf_boxes.h"
@@ -85,6 +87,22 @@ BENCHMARK(BM_ObbNode4<true>)->Name("node/obb4/simd");
 BENCHMARK(BM_QuantNode4<false>)->Name("node/quant4/scalar");
 BENCHMARK(BM_QuantNode4<true>)->Name("node/quant4/simd");
 
+/// A leaf test `test(ray) -> mask` of n segments against rays through the grid.
+template <class F>
+void run_leaf(benchmark::State& state, Rng& rng, unsigned n, F test) {
+  std::vector<LeafRay> rays;
+  for (int i = 0; i < 1024; ++i) {
+    Vec3f o{rng.uniform(0, 255), rng.uniform(0, 255), -300}, d = Vec3f{rng.uniform(0, 255), rng.uniform(0, 255), 255} - o;
+    rays.push_back({{o.x, o.y, o.z}, {1 / d.x, 1 / d.y, 1 / d.z}});
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    unsigned m = test(rays[i++ & 1023]);
+    benchmark::DoNotOptimize(m);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * n);
+}
+
 /// A boxed leaf of 16 segments (leaf_boxes.h): boxes of 40 codes a side
 /// spread over the grid, rays through the grid.
 template <bool Simd>
@@ -97,21 +115,33 @@ void BM_LeafBoxes16(benchmark::State& state) {
       q[a * n + k] = uint8_t(rng.below(200));
       q[(3 + a) * n + k] = uint8_t(q[a * n + k] + 40);
     }
-  std::vector<LeafRay> rays;
-  for (int i = 0; i < 1024; ++i) {
-    Vec3f o{rng.uniform(0, 255), rng.uniform(0, 255), -300}, d = Vec3f{rng.uniform(0, 255), rng.uniform(0, 255), 255} - o;
-    rays.push_back({{o.x, o.y, o.z}, {1 / d.x, 1 / d.y, 1 / d.z}});
-  }
-  size_t i = 0;
-  for (auto _ : state) {
-    const LeafRay& l = rays[i++ & 1023];
-    unsigned m = Simd ? leaf_box_mask(q, n, l, 0.0f, 1e30f) : leaf_box_mask_scalar(q, n, l, 0.0f, 1e30f);
-    benchmark::DoNotOptimize(m);
-  }
-  state.SetItemsProcessed(int64_t(state.iterations()) * n);
+  run_leaf(state, rng, n, [&](const LeafRay& l) {
+    return Simd ? leaf_box_mask(q, n, l, 0.0f, 1e30f) : leaf_box_mask_scalar(q, n, l, 0.0f, 1e30f);
+  });
 }
 BENCHMARK(BM_LeafBoxes16<false>)->Name("leaf/boxes16/scalar");
 BENCHMARK(BM_LeafBoxes16<true>)->Name("leaf/boxes16/simd");
+
+/// An oriented-box leaf of 16 segments: random rotations, bounds of 40 grid
+/// units a side, the rays of the boxed leaf.
+template <bool Simd>
+void BM_LeafObbs16(benchmark::State& state) {
+  constexpr unsigned n = 16;
+  Rng rng(6, 1);
+  uint8_t q[21 * n + kLeafCodePadding] = {};
+  for (unsigned i = 0; i < 9 * n; ++i) q[i] = uint8_t(int8_t(rng.uniform(-127, 127)));
+  for (unsigned k = 0; k < n; ++k)
+    for (unsigned row = 0; row < 3; ++row) {
+      const int16_t lo = int16_t(rng.uniform(0, 200) * kObbBoundScale), hi = int16_t(lo + 40 * kObbBoundScale);
+      std::memcpy(q + 9 * n + 2 * (row * n + k), &lo, 2);
+      std::memcpy(q + 9 * n + 2 * ((3 + row) * n + k), &hi, 2);
+    }
+  run_leaf(state, rng, n, [&](const LeafRay& l) {
+    return Simd ? leaf_obb_mask(q, n, l, 0.0f, 1e30f) : leaf_obb_mask_scalar(q, n, l, 0.0f, 1e30f);
+  });
+}
+BENCHMARK(BM_LeafObbs16<false>)->Name("leaf/obbs16/scalar");
+BENCHMARK(BM_LeafObbs16<true>)->Name("leaf/obbs16/simd");
 
 /// The 8 pieces of a whole curve (L = 3) against rays that pass near it.
 template <bool Simd>
@@ -150,18 +180,19 @@ const ModelScene& model_scene() {
   return s;
 }
 
-VariantParams params(const std::string& variant, const std::string& kernel, bool boxed = false) {
+/// `leaf`: the leaf layout option ("refs", the paper's; or "boxes" / "obbs" at leaf size 16).
+VariantParams params(const std::string& variant, const std::string& kernel, const std::string& leaf = "refs") {
   VariantParams p;
   if (find_variant(variant).uses_theta) p.theta = 0.025f;
   if (!kernel.empty()) p.options["kernel"] = kernel;
-  if (boxed) p.options["leaf"] = "boxes", p.leaf_size = 16;
+  if (leaf != "refs") p.options["leaf"] = leaf, p.leaf_size = 16;
   return p;
 }
 
-void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, bool boxed) {
+void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, std::string leaf) {
   const ModelScene& s = model_scene();
   std::unique_ptr<Variant> v = find_variant(variant).make();
-  v->build(s.curves, params(variant, kernel, boxed));
+  v->build(s.curves, params(variant, kernel, leaf));
   std::vector<Hit> hits(s.rays.size());
   for (auto _ : state) v->trace(s.rays, hits);
   state.SetItemsProcessed(int64_t(state.iterations() * s.rays.size()));
@@ -182,14 +213,16 @@ void BM_Build(benchmark::State& state, std::string variant) {
 int register_model_benchmarks() {
   for (const char* v : {"aabb-b", "woop-b", "aabb-bt", "woop-bt", "quant-bt", "embree"}) {
     bool ours = std::string(v) != "embree";
-    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "", false)
+    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "", "refs")
         ->Unit(benchmark::kMillisecond)->UseRealTime();
     if (ours) {
-      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar", false)
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar", "refs")
           ->Unit(benchmark::kMillisecond)->UseRealTime();
-      // Boxed leaves of up to 16 segments (option leaf = boxes).
-      benchmark::RegisterBenchmark((std::string("trace/") + v + "-boxes16/simd").c_str(), BM_Trace, v, "", true)
-          ->Unit(benchmark::kMillisecond)->UseRealTime();
+      // Leaves of up to 16 segments with boxed and with oriented leaf boxes (option leaf).
+      for (const char* leaf : {"boxes", "obbs"})
+        benchmark::RegisterBenchmark((std::string("trace/") + v + "-" + leaf + "16/simd").c_str(), BM_Trace, v, "",
+                                     leaf)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
     }
     benchmark::RegisterBenchmark((std::string("build/") + v).c_str(), BM_Build, v)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
