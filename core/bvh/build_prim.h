@@ -34,12 +34,10 @@ inline Box3f pad_bounds(Box3f b) {
   return b;
 }
 
-/// The scalar definition of a segment's padded bounds in a frame: the curve's
-/// control points into the frame (Frame::to_local), the segment's points from
-/// them by its weights (segment.h, in blend_lanes' order), their box grown by
-/// their largest radius, padded. The segment lies in the hull of these points,
-/// so the box holds it (tests/core checks it against the curve itself).
-inline Box3f segment_bounds_in_scalar(const Curve& c, SegmentRef r, const Frame& f) {
+/// A segment's own control points (and radii) in a frame: the curve's control
+/// points into the frame (Frame::to_local), the segment's from them by its
+/// weights (segment.h, in blend_lanes' order). The segment lies in their hull.
+inline Curve segment_points_in(const Curve& c, SegmentRef r, const Frame& f) {
   Vec4f p[4];
   for (int j = 0; j < 4; ++j) p[j] = Vec4f(f.to_local(c.cp[j].xyz()), c.cp[j].w);
   Curve q{{p[0], p[1], p[2], p[3]}};
@@ -47,6 +45,15 @@ inline Box3f segment_bounds_in_scalar(const Curve& c, SegmentRef r, const Frame&
     const auto& m = segment_weights(r);
     for (int i = 0; i < 4; ++i) q.cp[i] = p[0] * m[0][i] + p[1] * m[1][i] + p[2] * m[2][i] + p[3] * m[3][i];
   }
+  return q;
+}
+
+/// The scalar definition of a segment's padded bounds in a frame: the box of
+/// segment_points_in grown by their largest radius, padded. The segment lies
+/// in the hull of these points, so the box holds it (tests/core checks it
+/// against the curve itself).
+inline Box3f segment_bounds_in_scalar(const Curve& c, SegmentRef r, const Frame& f) {
+  const Curve q = segment_points_in(c, r, f);
   Box3f b;
   for (const Vec4f& v : q.cp) b.extend(v.xyz());
   float radius = max_radius(q);

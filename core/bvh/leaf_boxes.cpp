@@ -1,8 +1,8 @@
 #include "core/bvh/leaf_boxes.h"
 
-#include "core/bvh/build_prim.h"
-
 #include <limits>
+
+#include "core/bvh/build_prim.h"
 
 namespace hb {
 
@@ -23,10 +23,6 @@ void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const Segment
   }
 }
 
-}  // namespace hb
-
-namespace hb {
-
 void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
                       uint8_t* out) {
   const size_t n = refs.size();
@@ -38,22 +34,14 @@ void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentR
     std::memcpy(out16 + 2 * i, &x, sizeof x);
   };
   for (size_t k = 0; k < n; ++k) {
-    // The segment's control points (blossomed from the curve's, in the frame)
-    // and its largest radius, in grid coordinates.
-    const Curve& c = curves[refs[k].curve()];
-    Vec4f p[4];
-    for (int j = 0; j < 4; ++j) p[j] = Vec4f(f.frame.to_local(c.cp[j].xyz()), c.cp[j].w);
-    Vec4f q[4] = {p[0], p[1], p[2], p[3]};
-    if (refs[k].level() != 0) {
-      const auto& m = segment_weights(refs[k]);
-      for (int i = 0; i < 4; ++i) q[i] = p[0] * m[0][i] + p[1] * m[1][i] + p[2] * m[2][i] + p[3] * m[3][i];
-    }
+    // The segment's control points in the frame and its largest radius, the
+    // points in grid coordinates.
+    const Curve q = segment_points_in(curves[refs[k].curve()], refs[k], f.frame);
+    const float radius = std::max(0.0f, max_radius(q));
     Vec3f g[4];
-    float radius = 0.0f;
     for (int i = 0; i < 4; ++i) {
-      const Vec3f local = q[i].xyz();
+      const Vec3f local = q.cp[i].xyz();
       for (int a = 0; a < 3; ++a) g[i][a] = grid_coord((local[a] - f.box.lower[a]) * s[a]);
-      radius = std::max(radius, q[i].w);
     }
     // The segment's own frame in the grid, z along c3 − c0, coded in 8 bits.
     const Frame own = Frame::from_z(g[3] - g[0]);

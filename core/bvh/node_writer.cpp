@@ -153,8 +153,8 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
   bvh.root = Writer(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
-  // The 8-wide box tests read up to 14 bytes past a leaf's codes.
   bvh.leaf_layout = layout.leaf;
+  // The 8-wide box tests read up to 14 bytes past a leaf's codes.
   if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();

@@ -2,7 +2,8 @@
 // child first, dispatch on the child reference's type, the stack carrying the
 // decoded box a quantized node needs as its frame (and, for boxed leaves, the
 // ray in the leaf's frame); leaves cull segments whose control-point hull
-// misses the ray (segment_cull.h) and run the reference line-piece test with
+// misses the ray (segment_cull.h; boxed leaves first by their boxes, and
+// oriented ones by those alone) and run the reference line-piece test with
 // 2^(L−s) pieces per segment on the rest. Counting is a template flag of the
 // same code, so the timed traversal pays nothing for it.
 #pragma once
@@ -65,8 +66,8 @@ struct RawArray {
 
 /// What a child needs from its parent to be visited: a quantized node its
 /// box (the frame its children decode in), a boxed leaf the ray in its frame
-/// (LeafRay). 24 bytes either way, so one array carries both, and a child's
-/// frame is copied with it whatever its type.
+/// (LeafRay). 24 bytes either way, so one array carries both; a frame is
+/// copied only for the children that need one.
 struct ChildFrame {
   float v[6];
 };

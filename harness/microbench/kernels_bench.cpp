@@ -109,7 +109,7 @@ template <bool Simd>
 void BM_LeafBoxes16(benchmark::State& state) {
   constexpr unsigned n = 16;
   Rng rng(5, 1);
-  uint8_t q[6 * n + 8] = {};
+  uint8_t q[6 * n + kLeafCodePadding] = {};
   for (unsigned k = 0; k < n; ++k)
     for (int a = 0; a < 3; ++a) {
       q[a * n + k] = uint8_t(rng.below(200));
