@@ -40,17 +40,40 @@ uint64_t TraceResult::hit_count() const {
   return uint64_t(std::count_if(hits.begin(), hits.end(), [](const Hit& h) { return h.valid(); }));
 }
 
+namespace {
+
+double timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hits) {
+  auto t0 = std::chrono::steady_clock::now();
+  v.trace(rays, hits);
+  return seconds_since(t0);
+}
+
+}  // namespace
+
 TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions) {
   TraceResult r;
   r.hits.resize(rays.size());
   for (unsigned i = 0; i < warmup; ++i) v.trace(rays, r.hits);
-  for (unsigned i = 0; i < repetitions; ++i) {
-    auto t0 = std::chrono::steady_clock::now();
-    v.trace(rays, r.hits);
-    r.seconds.push_back(seconds_since(t0));
-  }
+  for (unsigned i = 0; i < repetitions; ++i) r.seconds.push_back(timed_pass(v, rays, r.hits));
   r.counters = v.trace_counted(rays, r.hits);
   return r;
+}
+
+std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
+                                                unsigned repetitions, std::span<const unsigned> threads) {
+  std::vector<TraceResult> out(threads.size());
+  for (size_t k = 0; k < threads.size(); ++k) {
+    out[k].hits.resize(rays.size());
+    with_threads(threads[k], [&] {
+      for (unsigned i = 0; i < warmup; ++i) v.trace(rays, out[k].hits);
+    });
+  }
+  for (unsigned i = 0; i < repetitions; ++i)
+    for (size_t k = 0; k < threads.size(); ++k)
+      with_threads(threads[k], [&] { out[k].seconds.push_back(timed_pass(v, rays, out[k].hits)); });
+  for (size_t k = 0; k < threads.size(); ++k)
+    with_threads(threads[k], [&] { out[k].counters = v.trace_counted(rays, out[k].hits); });
+  return out;
 }
 
 TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels) {

@@ -36,6 +36,14 @@ struct TraceResult {
 /// ones) and runs one counting pass, whose hits are returned.
 TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions);
 
+/// The same at several thread counts (0 = all cores), one result per count in
+/// their order, with the timed passes interleaved: `warmup` passes at every
+/// count, then repetition i at every count before repetition i + 1. A slow
+/// spell of a shared machine then falls on all counts alike, so their ratio
+/// (thread scaling) is not skewed by when each count happened to run.
+std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
+                                                unsigned repetitions, std::span<const unsigned> threads);
+
 /// Brute force over all curves (timed once).
 TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels);
 

@@ -19,7 +19,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "models", "array", "", "the models, each an object (models[] below)"},
       {"", "variants", "array", "", "variant names, or objects with a name (variants[] below); `hairbench variants` lists them"},
       {"", "rays", "object", "{}", "the ray sets (rays below)"},
-      {"", "threads", "integer list", "[0]", "thread counts to trace with, each a separate row (0 = all cores)"},
+      {"", "threads", "integer list", "[0]", "thread counts to trace with, each a separate row (0 = all cores); their timed passes are interleaved"},
       {"", "warmup", "integer", "1", "untimed passes over a ray set before the timed ones"},
       {"", "repetitions", "integer", "5", "timed passes over a ray set: one results row each"},
       {"", "levels", "integer", "3", "L: each curve or segment is tested as 2^L line pieces"},

@@ -332,11 +332,19 @@ class Runner {
 
     std::vector<ResultRow> rows;
     for (const RaySet& s : run.sets) {
+      // Every thread count is timed in one interleaved series (trace_rays_interleaved),
+      // so thread scaling compares passes that ran side by side.
+      std::vector<unsigned> counts;
+      std::string count_text;
       for (unsigned t : c_.threads) {
-        unsigned threads = resolve_threads(t);
-        progress_->start(j.label(c_) + " " + ray_kind_name(s.kind) + " " + std::to_string(threads) + "t");
-        TraceResult r;
-        with_threads(threads, [&] { r = trace_rays(*v, s.rays, c_.warmup, c_.repetitions); });
+        counts.push_back(resolve_threads(t));
+        count_text += (count_text.empty() ? " " : "+") + std::to_string(counts.back()) + "t";
+      }
+      progress_->start(j.label(c_) + " " + ray_kind_name(s.kind) + count_text);
+      std::vector<TraceResult> results = trace_rays_interleaved(*v, s.rays, c_.warmup, c_.repetitions, counts);
+      for (size_t k = 0; k < counts.size(); ++k) {
+        const unsigned threads = counts[k];
+        const TraceResult& r = results[k];
         if (is_reference && !run.reference.count(s.kind)) run.reference[s.kind] = r.hits;
         Agreement a = compare_hits(run.reference.at(s.kind), r.hits, 0);
         for (unsigned rep = 0; rep < r.seconds.size(); ++rep) {

@@ -1,0 +1,67 @@
+// The timing loop: interleaved repetitions over thread counts run in the
+// promised order, each under its own thread limit, and give one result per count.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <utility>
+
+#include "harness/trace_run.h"
+
+namespace hb {
+namespace {
+
+/// A variant that traces nothing and logs (counted?, thread limit in force) per call.
+class LoggingVariant final : public Variant {
+ public:
+  mutable std::vector<std::pair<bool, int>> log;
+  void build(std::shared_ptr<const std::vector<Curve>>, const VariantParams&) override {}
+  void trace(std::span<const Ray>, std::span<Hit> hits) const override { record(false, hits); }
+  std::optional<TraversalCounters> trace_counted(std::span<const Ray>, std::span<Hit> hits) const override {
+    record(true, hits);
+    return TraversalCounters{};
+  }
+  const BuildReport& report() const override { return report_; }
+
+ private:
+  void record(bool counted, std::span<Hit> hits) const {
+    log.emplace_back(counted, int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    for (Hit& h : hits) h = Hit{};
+  }
+  BuildReport report_;
+};
+
+TEST(TraceRun, InterleavedRepetitionsAlternateThreadCountsAfterEveryWarmup) {
+  LoggingVariant v;
+  std::vector<Ray> rays(3);
+  const unsigned counts[] = {2, 1};
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 2, 3, counts);
+
+  ASSERT_EQ(r.size(), 2u);
+  for (const TraceResult& x : r) {
+    EXPECT_EQ(x.seconds.size(), 3u);
+    EXPECT_EQ(x.hits.size(), rays.size());
+    EXPECT_TRUE(x.counters.has_value());
+  }
+  const std::vector<std::pair<bool, int>> expected = {
+      {false, 2}, {false, 2}, {false, 1}, {false, 1},  // warmup at each count
+      {false, 2}, {false, 1}, {false, 2}, {false, 1}, {false, 2}, {false, 1},  // timed, interleaved
+      {true, 2},  {true, 1}};                                                  // one counting pass each
+  EXPECT_EQ(v.log, expected);
+}
+
+TEST(TraceRun, OneCountGivesWhatTheSingleSeriesGives) {
+  LoggingVariant v;
+  std::vector<Ray> rays(5);
+  const unsigned counts[] = {1};
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 1, 4, counts);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].seconds.size(), 4u);
+  const auto interleaved_log = v.log;
+  v.log.clear();
+  with_threads(1, [&] { trace_rays(v, rays, 1, 4); });
+  EXPECT_EQ(v.log, interleaved_log);
+}
+
+}  // namespace
+}  // namespace hb
