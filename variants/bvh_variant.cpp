@@ -104,7 +104,7 @@ std::vector<VariantOption> bvh_variant_options() {
           {"leaf", "string", "\"refs\"",
            "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
            "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
-           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 21 B)"}};
+           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)"}};
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

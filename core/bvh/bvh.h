@@ -30,11 +30,12 @@ struct MemoryBytes {
 
 /// What a leaf holds beside its segment references (leaf_boxes.h): nothing
 /// (the paper's leaves), an 8-bit box per segment in the leaf's frame, or an
-/// oriented box per segment (8-bit rotation, 16-bit bounds). Our extensions.
+/// oriented box per segment (two rows of an 8-bit rotation, 16-bit bounds).
+/// Our extensions.
 enum class LeafLayout : uint8_t { refs, boxes, obbs };
 /// Bytes per segment reference of a leaf layout's codes.
 inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
-  return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 21u : 0u);
+  return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 18u : 0u);
 }
 
 struct Bvh {

@@ -28,7 +28,7 @@ void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentR
   const size_t n = refs.size();
   const Vec3f s = unit_scale(f.box);
   const Vec3f grid_scale = s * kLeafGridScale;  // grid units per frame unit, per axis
-  uint8_t* out16 = out + 9 * n;
+  uint8_t* out16 = out + kObbRotationBytes * n;
   auto put16 = [&](size_t i, float v) {
     const int16_t x = int16_t(std::clamp(v, -32768.0f, 32767.0f));
     std::memcpy(out16 + 2 * i, &x, sizeof x);
@@ -43,16 +43,14 @@ void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentR
       const Vec3f local = q.cp[i].xyz();
       for (int a = 0; a < 3; ++a) g[i][a] = grid_coord((local[a] - f.box.lower[a]) * s[a]);
     }
-    // The segment's own frame in the grid, z along c3 − c0, coded in 8 bits.
+    // The segment's own frame in the grid, z along c3 − c0: its x and y rows
+    // coded in 8 bits, the third row their cross product as traversal decodes it.
     const Frame own = Frame::from_z(g[3] - g[0]);
-    const Vec3f rows[3] = {own.vx, own.vy, own.vz};
+    const Vec3f rows[2] = {own.vx, own.vy};
+    for (unsigned j = 0; j < kObbRotationBytes; ++j)
+      out[j * n + k] = uint8_t(int8_t(std::clamp(std::lround(rows[j / 3][j % 3] * kObbRotationScale), -127l, 127l)));
     float rot[3][3];
-    for (int r = 0; r < 3; ++r)
-      for (int a = 0; a < 3; ++a) {
-        const int8_t code = int8_t(std::clamp(std::lround(rows[r][a] * kObbRotationScale), -127l, 127l));
-        out[(3 * r + a) * n + k] = uint8_t(code);
-        rot[r][a] = float(code) * (1.0f / kObbRotationScale);  // as traversal decodes it
-      }
+    detail::decode_obb_rotation(out, unsigned(n), unsigned(k), rot);
     for (int r = 0; r < 3; ++r) {
       float lo = std::numeric_limits<float>::infinity(), hi = -lo;
       for (const Vec3f& v : g) {

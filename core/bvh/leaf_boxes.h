@@ -4,8 +4,9 @@
 // nodes). A leaf visit tests all its segments' boxes at once and loads only
 // the curves whose box the ray enters. Two kinds (LeafLayout):
 //   boxes  an 8-bit axis-aligned box in the leaf's grid, 6 bytes per segment;
-//   obbs   an oriented box: an 8-bit rotation (the segment's own frame in the
-//          grid) and 16-bit bounds in it, 21 bytes per segment, as Embree's
+//   obbs   an oriented box: the first two rows of an 8-bit rotation (the
+//          segment's own frame in the grid; the third row is their cross
+//          product) and 16-bit bounds in it, 18 bytes per segment, as Embree's
 //          curve leaves keep one per curve (curveNi.h).
 //
 // The grid: a frame's unit coordinate u (0 … 1 across the parent's box) is
@@ -33,6 +34,8 @@ inline constexpr float kLeafGridOffset = 2.0f;
 /// Oriented boxes: rotation entries are int8 / 127, bounds int16 / 32 grid units.
 inline constexpr float kObbRotationScale = 127.0f;
 inline constexpr float kObbBoundScale = 32.0f;
+/// Oriented boxes: the bytes of the two stored rows, before the bounds.
+inline constexpr unsigned kObbRotationBytes = 6;
 /// Bytes past a leaf's codes that the 8-wide tests may read (Bvh::leaf_boxes
 /// is padded by this much).
 inline constexpr unsigned kLeafCodePadding = 16;
@@ -88,11 +91,12 @@ void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const Segment
                        uint8_t* out);
 
 /// Oriented boxes of segments refs[0 … n) in the grid of frame `f`, written
-/// structure of arrays: out[j·n + k] is entry j (row major) of segment k's
-/// rotation (int8), then from out + 9n the int16 bounds, lower x, y, z and
-/// upper x, y, z, at (c·n + k)·2 bytes. The rotation's rows are the segment's
-/// own frame in the grid (z along c3 − c0); the bounds are taken with the
-/// rotation as decoded, so they hold the segment whatever its rounding.
+/// structure of arrays: out[j·n + k] is entry j (row major) of the first two
+/// rows of segment k's rotation (int8), then from out + 6n the int16 bounds,
+/// lower x, y, z and upper x, y, z, at (c·n + k)·2 bytes. The rows are the
+/// segment's own frame in the grid (z along c3 − c0); the third is the cross
+/// product of the two as decoded (obb_third_row), and the bounds are taken
+/// with the rotation as decoded, so they hold the segment whatever its rounding.
 void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
                       uint8_t* out);
 
@@ -113,6 +117,20 @@ namespace detail {
 inline void leaf_ray_dir(const LeafRay& l, float (&d)[3]) {
   for (int a = 0; a < 3; ++a) d[a] = 1.0f / l.rd[a];
 }
+/// The third row of an oriented box's rotation from the decoded first two:
+/// their cross product, in the operation order the SIMD test repeats lane by lane.
+template <class T>
+[[gnu::always_inline]] inline void obb_third_row(const T (&r0)[3], const T (&r1)[3], T (&r2)[3]) {
+  r2[0] = r0[1] * r1[2] - r0[2] * r1[1];
+  r2[1] = r0[2] * r1[0] - r0[0] * r1[2];
+  r2[2] = r0[0] * r1[1] - r0[1] * r1[0];
+}
+/// Segment k's rotation as traversal decodes it.
+inline void decode_obb_rotation(const uint8_t* q, unsigned n, unsigned k, float (&rot)[3][3]) {
+  for (unsigned j = 0; j < kObbRotationBytes; ++j)
+    rot[j / 3][j % 3] = float(int8_t(q[j * n + k])) * (1.0f / kObbRotationScale);
+  obb_third_row(rot[0], rot[1], rot[2]);
+}
 inline float obb_bound(const uint8_t* q16, unsigned i) {
   int16_t v;
   std::memcpy(&v, q16 + 2 * i, sizeof v);
@@ -120,18 +138,20 @@ inline float obb_bound(const uint8_t* q16, unsigned i) {
 }
 }  // namespace detail
 
-/// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 21·n codes.
+/// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 18·n codes.
 inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
   float d[3];
   detail::leaf_ray_dir(l, d);
-  const uint8_t* q16 = q + 9 * n;
+  const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
+    float rot[3][3];
+    detail::decode_obb_rotation(q, n, k, rot);
     float t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
-      auto m = [&](int col) { return float(int8_t(q[(3 * row + col) * n + k])) * (1.0f / kObbRotationScale); };
-      const float o = (m(0) * l.o[0] + m(1) * l.o[1]) + m(2) * l.o[2];
-      const float id = 1.0f / ((m(0) * d[0] + m(1) * d[1]) + m(2) * d[2]);
+      const float(&m)[3] = rot[row];
+      const float o = (m[0] * l.o[0] + m[1] * l.o[1]) + m[2] * l.o[2];
+      const float id = 1.0f / ((m[0] * d[0] + m[1] * d[1]) + m[2] * d[2]);
       t0[row] = (detail::obb_bound(q16, row * n + k) - o) * id;
       t1[row] = (detail::obb_bound(q16, (3 + row) * n + k) - o) * id;
     }
@@ -161,10 +181,10 @@ namespace detail {
                                                      float tfar) {
   float d[3];
   detail::leaf_ray_dir(l, d);
-  const uint8_t* q16 = q + 9 * n;
+  const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
-    auto m = [&](int j) {
+    auto rotation = [&](int j) {
       const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + j * n + k0));
       return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(b)), _mm256_set1_ps(1.0f / kObbRotationScale));
     };
@@ -172,9 +192,12 @@ namespace detail {
       const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q16 + 2 * (c * n + k0)));
       return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(b)), _mm256_set1_ps(1.0f / kObbBoundScale));
     };
+    __m256 rot[3][3];
+    for (unsigned j = 0; j < kObbRotationBytes; ++j) rot[j / 3][j % 3] = rotation(int(j));
+    detail::obb_third_row(rot[0], rot[1], rot[2]);
     __m256 t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
-      const __m256 m0 = m(3 * row), m1 = m(3 * row + 1), m2 = m(3 * row + 2);
+      const __m256 m0 = rot[row][0], m1 = rot[row][1], m2 = rot[row][2];
       const __m256 o = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, _mm256_set1_ps(l.o[0])),
                                                    _mm256_mul_ps(m1, _mm256_set1_ps(l.o[1]))),
                                      _mm256_mul_ps(m2, _mm256_set1_ps(l.o[2])));

@@ -128,13 +128,13 @@ template <bool Simd>
 void BM_LeafObbs16(benchmark::State& state) {
   constexpr unsigned n = 16;
   Rng rng(6, 1);
-  uint8_t q[21 * n + kLeafCodePadding] = {};
-  for (unsigned i = 0; i < 9 * n; ++i) q[i] = uint8_t(int8_t(rng.uniform(-127, 127)));
+  uint8_t q[leaf_code_bytes(LeafLayout::obbs) * n + kLeafCodePadding] = {};
+  for (unsigned i = 0; i < kObbRotationBytes * n; ++i) q[i] = uint8_t(int8_t(rng.uniform(-127, 127)));
   for (unsigned k = 0; k < n; ++k)
     for (unsigned row = 0; row < 3; ++row) {
       const int16_t lo = int16_t(rng.uniform(0, 200) * kObbBoundScale), hi = int16_t(lo + 40 * kObbBoundScale);
-      std::memcpy(q + 9 * n + 2 * (row * n + k), &lo, 2);
-      std::memcpy(q + 9 * n + 2 * ((3 + row) * n + k), &hi, 2);
+      std::memcpy(q + kObbRotationBytes * n + 2 * (row * n + k), &lo, 2);
+      std::memcpy(q + kObbRotationBytes * n + 2 * ((3 + row) * n + k), &hi, 2);
     }
   run_leaf(state, rng, n, [&](const LeafRay& l) {
     return Simd ? leaf_obb_mask(q, n, l, 0.0f, 1e30f) : leaf_obb_mask_scalar(q, n, l, 0.0f, 1e30f);

@@ -72,12 +72,13 @@ TEST(LeafBoxes, OrientedCodesHoldEveryPointOfTheSegmentWithAMargin) {
     const Vec3f gs = unit_scale(l.frame.box) * kLeafGridScale;
     for (unsigned k = 0; k < n; ++k) {
       const SegmentRef r = l.refs[k];
+      float rot[3][3];
+      detail::decode_obb_rotation(q.data(), n, k, rot);
       for (int row = 0; row < 3; ++row) {
-        Vec3f m;
-        for (int a = 0; a < 3; ++a) m[a] = float(int8_t(q[(3 * row + a) * n + k])) / kObbRotationScale;
+        const Vec3f m{rot[row][0], rot[row][1], rot[row][2]};
         int16_t lo, hi;
-        std::memcpy(&lo, &q[9 * n + 2 * (row * n + k)], 2);
-        std::memcpy(&hi, &q[9 * n + 2 * ((3 + row) * n + k)], 2);
+        std::memcpy(&lo, &q[kObbRotationBytes * n + 2 * (row * n + k)], 2);
+        std::memcpy(&hi, &q[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], 2);
         const float width = std::sqrt(m.x * m.x * gs.x * gs.x + m.y * m.y * gs.y * gs.y + m.z * m.z * gs.z * gs.z);
         float plo = INFINITY, phi = -INFINITY;
         for (int i = 0; i <= 64; ++i) {
@@ -212,14 +213,14 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
     }
     const float tfar = rng.below(3) == 0 ? inf : rng.uniform(0.0f, 400.0f);
     // Oriented boxes from random codes: any rotation, bounds around the grid.
-    std::vector<uint8_t> qo(21 * n + kLeafCodePadding);
+    std::vector<uint8_t> qo(leaf_code_bytes(LeafLayout::obbs) * n + kLeafCodePadding);
     for (auto& x : qo) x = uint8_t(rng.below(256));
     for (unsigned k = 0; k < n; ++k)
       for (int row = 0; row < 3; ++row) {
         int16_t a = int16_t(rng.uniform(-100, 400) * kObbBoundScale), b = int16_t(rng.uniform(-100, 400) * kObbBoundScale);
         const int16_t lo = std::min(a, b), hi = std::max(a, b);
-        std::memcpy(&qo[9 * n + 2 * (row * n + k)], &lo, 2);
-        std::memcpy(&qo[9 * n + 2 * ((3 + row) * n + k)], &hi, 2);
+        std::memcpy(&qo[kObbRotationBytes * n + 2 * (row * n + k)], &lo, 2);
+        std::memcpy(&qo[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], &hi, 2);
       }
     ASSERT_EQ(leaf_obb_mask(qo.data(), n, l, 0.0f, tfar), leaf_obb_mask_scalar(qo.data(), n, l, 0.0f, tfar))
         << "trial " << trial << ", " << n << " oriented boxes";

@@ -144,7 +144,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
     EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
     // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
-    const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 21 : 0);
+    const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
     EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * b.leaf_refs.size() + kLeafCodePadding : 0u);
     EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
     // The curves in leaf order: a permutation of the model's, first reached in
