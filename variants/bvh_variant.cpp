@@ -31,12 +31,18 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   LayoutConfig layout = comp_.layout;
   layout.leaf = leaf == "boxes" ? LeafLayout::boxes : (leaf == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
   report_.extra["leaf"] = leaf;
+  const nlohmann::json width = option_value(info, params.options, "width");
+  if (!width.is_number_integer() || (width.get<int>() != 4 && width.get<int>() != 8))
+    throw Error(name_ + ": option width is " + width.dump() + "; known: 4 (the paper's), 8");
+  width_ = width.get<unsigned>();
+  report_.extra["width"] = width_;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
   unsigned max_level = std::min<unsigned>(kMaxSubdivisionLevel, params.levels);
   BuilderConfig cfg;
   cfg.leaf_size = params.leaf_size;
+  cfg.width = width_;
   cfg.policy = comp_.policy;
   cfg.seed = params.seed;
   BuildTree tree;
@@ -51,46 +57,62 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
     report_.build_seconds = seconds_since(t1);
   }
 
+  bvh_ = Bvh{};
+  bvh8_ = Bvh8{};
+  if (width_ == 8) finish_build(bvh8_, tree, curves, params.levels, layout, cfg.costs);
+  else finish_build(bvh_, tree, curves, params.levels, layout, cfg.costs);
+}
+
+template <int W>
+void BvhVariant::finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves,
+                              unsigned levels, const LayoutConfig& layout, const SahCosts& costs) {
   auto t2 = std::chrono::steady_clock::now();
-  bvh_ = write_nodes(tree, curves, params.levels, layout);
+  out = write_nodes<W>(tree, std::move(curves), levels, layout);
   report_.compress_seconds = seconds_since(t2);
   report_.primitives = tree.prims.size();
-  tree = BuildTree{};
 
-  BvhStatistics st = compute_statistics(bvh_, cfg.costs);
-  report_.memory = bvh_.memory();
+  BvhStatistics st = compute_statistics(out, costs);
+  report_.memory = out.memory();
   report_.aabb_nodes = st.aabb_nodes;
   report_.quant_nodes = st.quant_nodes;
   report_.obb_nodes = st.obb_nodes;
   report_.leaves = st.leaves;
   report_.depth = st.depth;
   report_.sah_cost = st.sah_cost;
-  report_.bvh_hash = bvh_.hash();
+  report_.bvh_hash = out.hash();
 }
 
-template <bool Count, bool Simd>
-void BvhVariant::trace_with(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const {
+template <bool Count, bool Simd, int W>
+void BvhVariant::trace_with(const BvhOf<W>& bvh, std::span<const Ray> rays, std::span<Hit> hits,
+                            TraversalCounters* total) const {
   tbb::combinable<TraversalCounters> per_thread;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
     TraversalCounters local;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
-      traverse<Count, Simd>(bvh_, RayPrecomp(rays[i]), hits[i], local);
+      traverse<Count, Simd>(bvh, RayPrecomp(rays[i]), hits[i], local);
     }
     if constexpr (Count) per_thread.local() += local;
   });
   if constexpr (Count) per_thread.combine_each([&](const TraversalCounters& c) { *total += c; });
 }
 
-void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const {
-  if (simd_) trace_with<false, true>(rays, hits, nullptr);
-  else trace_with<false, false>(rays, hits, nullptr);
+template <bool Count>
+void BvhVariant::trace_any(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const {
+  if (width_ == 8) {
+    if (simd_) trace_with<Count, true>(bvh8_, rays, hits, total);
+    else trace_with<Count, false>(bvh8_, rays, hits, total);
+  } else {
+    if (simd_) trace_with<Count, true>(bvh_, rays, hits, total);
+    else trace_with<Count, false>(bvh_, rays, hits, total);
+  }
 }
+
+void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const { trace_any<false>(rays, hits, nullptr); }
 
 std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const {
   TraversalCounters total;
-  if (simd_) trace_with<true, true>(rays, hits, &total);
-  else trace_with<true, false>(rays, hits, &total);
+  trace_any<true>(rays, hits, &total);
   return total;
 }
 
@@ -104,7 +126,10 @@ std::vector<VariantOption> bvh_variant_options() {
           {"leaf", "string", "\"refs\"",
            "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
            "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
-           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)"}};
+           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)"},
+          {"width", "integer", "4",
+           "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
+           "as Embree's BVH8 on AVX2 (256, 448 and 112 B), with 8-wide AVX node tests"}};
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

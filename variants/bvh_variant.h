@@ -27,16 +27,26 @@ class BvhVariant final : public Variant {
   void trace(std::span<const Ray> rays, std::span<Hit> hits) const override;
   std::optional<TraversalCounters> trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const override;
   const BuildReport& report() const override { return report_; }
+  /// The hierarchy as built: 4-wide (the paper's, option width 4) or 8-wide.
+  unsigned width() const { return width_; }
   const Bvh& bvh() const { return bvh_; }
+  const Bvh8& bvh8() const { return bvh8_; }
 
  private:
-  template <bool Count, bool Simd>
-  void trace_with(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
+  template <int W>
+  void finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves,
+                    unsigned levels, const LayoutConfig& layout, const SahCosts& costs);
+  template <bool Count, bool Simd, int W>
+  void trace_with(const BvhOf<W>& bvh, std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
+  template <bool Count>
+  void trace_any(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
 
   Composition comp_;
   std::string name_;  ///< the registry name, for its declared options
   bool simd_ = true;  ///< option "kernel": "simd" (default) or "scalar", the reference
+  unsigned width_ = 4;  ///< option "width": 4 (bvh_) or 8 (bvh8_); the other stays empty
   Bvh bvh_;
+  Bvh8 bvh8_;
   BuildReport report_;
 };
 

@@ -15,7 +15,7 @@ namespace hb {
 /// variant entry): declared once, with its type and default, beside the variant.
 struct VariantOption {
   std::string key;
-  std::string type;          ///< "string" or "bool"
+  std::string type;          ///< "string", "bool" or "integer"
   std::string default_json;  ///< the default as JSON text, e.g. "\"default\"" or "false"
   std::string doc;
 };

@@ -30,9 +30,10 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr unsigned kMaxBins = 32;
-/// Node depth after which splits stop searching and halve (see partition4).
-/// Halving 2^32 primitives takes 16 more 4-wide levels: the traversal stack
-/// (kTraversalStackSize = 256 ≥ 3 · 64 + 1) always suffices.
+/// Node depth after which splits stop searching and halve (see partition).
+/// Halving 2^32 primitives takes at most 16 more levels, so no path is longer
+/// than 64 nodes and the traversal stack (traversal_stack_size(W) ≥
+/// (W − 1) · 64 + 1) always suffices.
 constexpr unsigned kMaxSahDepth = 48;
 
 /// A binary split of prims[begin, end) found by one of the candidates.
@@ -309,12 +310,12 @@ class Builder {
     return {left, right};
   }
 
-  /// Up to four children by repeated binary splits of the largest child.
+  /// Up to W children by repeated binary splits of the largest child.
   /// Past kMaxSahDepth the splits halve by index, which bounds the depth (and
   /// so the traversal stack) whatever the input.
-  std::vector<Range> partition4(const Range& r, bool oriented, unsigned depth) {
+  std::vector<Range> partition(const Range& r, bool oriented, unsigned depth) {
     std::vector<Range> ranges{r};
-    while (ranges.size() < 4) {
+    while (ranges.size() < cfg_.width) {
       int pick = -1;
       for (int i = 0; i < int(ranges.size()); ++i)
         if (ranges[i].size() > cfg_.leaf_size &&
@@ -330,7 +331,7 @@ class Builder {
   }
 
   bool all_inner(const std::vector<Range>& ranges) const {
-    return ranges.size() == 4 &&
+    return ranges.size() == cfg_.width &&
            std::all_of(ranges.begin(), ranges.end(), [&](const Range& c) { return c.size() > cfg_.leaf_size; });
   }
 
@@ -361,17 +362,17 @@ class Builder {
     const SplitPolicy& pol = cfg_.policy;
     // Inner-only OBBs: a node with a leaf child must keep AABBs, so its
     // children are chosen by world-space splits alone. A range too small for
-    // four inner children (each more than a leaf) is split that way at once.
+    // W inner children (each more than a leaf) is split that way at once.
     const bool inner_only = pol.obb == ObbPlacement::inner_only;
     const bool oriented =
-        pol.oriented_candidates() && !(inner_only && r.size() < 4 * (size_t(cfg_.leaf_size) + 1));
-    std::vector<Range> ranges = partition4(r, oriented, depth);
-    if (inner_only && oriented && !all_inner(ranges)) ranges = partition4(r, false, depth);
+        pol.oriented_candidates() && !(inner_only && r.size() < cfg_.width * (size_t(cfg_.leaf_size) + 1));
+    std::vector<Range> ranges = partition(r, oriented, depth);
+    if (inner_only && oriented && !all_inner(ranges)) ranges = partition(r, false, depth);
     bool obb_allowed = pol.obb == ObbPlacement::anywhere || (pol.obb == ObbPlacement::inner_only && all_inner(ranges));
 
     BuildNode node;
     node.child_count = uint8_t(ranges.size());
-    std::array<OrientedBox, 4> obbs;
+    std::array<OrientedBox, kMaxWidth> obbs;
     if (obb_allowed) {
       // The SAH decides between AABB and OBB children for this node.
       float area = r.aabb.half_area();
@@ -403,6 +404,7 @@ BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const std::vector<Curv
                            const BuilderConfig& config) {
   BuilderConfig cfg = config;
   cfg.leaf_size = std::clamp(cfg.leaf_size, 1u, 16u);
+  cfg.width = std::clamp(cfg.width, 2u, unsigned(kMaxWidth));
   return Builder(prims, curves, cfg).run();
 }
 

@@ -1,6 +1,7 @@
 // The one builder every variant shares: top-down binned SAH (Wald 2007) that
-// makes a 4-wide tree by binary splits, splitting the child of largest area
-// again until there are four (as Embree's BVHBuilderHair does). At each binary
+// makes a W-wide tree (W = 4, the paper's, or 8) by binary splits, splitting
+// the child of largest area again until there are W (as Embree's
+// BVHBuilderHair does). At each binary
 // split it searches the candidates the SplitPolicy allows:
 //   (a) object split in world space (AABB children),
 //   (b) object split in hair space (Section 3.2),
@@ -21,6 +22,8 @@ namespace hb {
 struct BuilderConfig {
   /// Most primitives in one leaf (1 … 16). A set this small always becomes a leaf.
   unsigned leaf_size = 4;
+  /// Children per inner node: 4 (the paper's) or 8.
+  unsigned width = 4;
   /// SAH bins per axis.
   unsigned bins = 16;
   /// Which candidates to search and where OBBs may stand.

@@ -1,4 +1,4 @@
-// The builder's output, before any layout: 4-wide inner nodes whose children
+// The builder's output, before any layout: W-wide inner nodes whose children
 // are either inner nodes or leaves (runs of primitives), each child with its
 // world AABB and, where the builder chose oriented bounds, its OBB (kept
 // apart, for the oriented nodes only). A node layout (node_writer.h) turns
@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/bvh/nodes.h"
 #include "core/curve/segment.h"
 #include "core/math/vec.h"
 
@@ -33,7 +34,7 @@ struct BuildNode {
   bool oriented = false;  ///< children's bounds are OBBs (else AABBs)
   uint8_t child_count = 0;
   uint32_t obbs = 0;      ///< oriented: index of the children's OBBs in BuildTree::obbs
-  BuildChild child[4];
+  BuildChild child[kMaxWidth];
 };
 
 struct BuildTree {
@@ -42,7 +43,7 @@ struct BuildTree {
   /// nodes depth first from the root. Elements never move as the list grows,
   /// so tasks append to it in place (no per-subtree lists merged and copied).
   tbb::concurrent_vector<BuildNode> nodes;
-  tbb::concurrent_vector<std::array<OrientedBox, 4>> obbs;  ///< the OBBs of oriented nodes' children
+  tbb::concurrent_vector<std::array<OrientedBox, kMaxWidth>> obbs;  ///< the OBBs of oriented nodes' children
   std::vector<SegmentRef> prims;    ///< primitives in leaf order: a leaf is a range of this
   BuildChild root;                  ///< the whole scene as a child: an inner node or one leaf
 };

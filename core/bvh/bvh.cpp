@@ -18,7 +18,8 @@ void fnv_vec(uint64_t& h, const std::vector<T>& v) {
 }
 }  // namespace
 
-uint64_t Bvh::hash() const {
+template <int W>
+uint64_t BvhOf<W>::hash() const {
   uint64_t h = 0xcbf29ce484222325ull;
   fnv_vec(h, aabb_nodes);
   fnv_vec(h, obb_nodes);
@@ -29,5 +30,8 @@ uint64_t Bvh::hash() const {
   fnv(h, &root, sizeof root);
   return h;
 }
+
+template struct BvhOf<4>;
+template struct BvhOf<8>;
 
 }  // namespace hb

@@ -17,9 +17,9 @@ namespace hb {
 
 /// Bytes by category (Figure 4's colours), all read by traversal.
 struct MemoryBytes {
-  uint64_t aabb = 0;    ///< AABBNode4 array
-  uint64_t quant = 0;   ///< QuantNode4 array
-  uint64_t obb = 0;     ///< OBBNode4 array
+  uint64_t aabb = 0;    ///< AABB node array
+  uint64_t quant = 0;   ///< quantized node array
+  uint64_t obb = 0;     ///< OBB node array
   uint64_t leaf = 0;    ///< SegmentRef array (the leaves), and boxed leaves' codes
   uint64_t curves = 0;  ///< the curves, 64 B each, and their model indices, 4 B each
   /// A hierarchy whose split by node type is not known (Embree's): all of it
@@ -38,10 +38,13 @@ inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
   return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 18u : 0u);
 }
 
-struct Bvh {
-  std::vector<AABBNode4> aabb_nodes;
-  std::vector<OBBNode4> obb_nodes;
-  std::vector<QuantNode4> quant_nodes;
+/// A hierarchy of W-wide nodes: 4 is the paper's, 8 our extension.
+template <int W>
+struct BvhOf {
+  static constexpr int kWidth = W;
+  std::vector<AABBNode<W>> aabb_nodes;
+  std::vector<OBBNode<W>> obb_nodes;
+  std::vector<QuantNode<W>> quant_nodes;
   std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
   LeafLayout leaf_layout = LeafLayout::refs;
   /// Boxed leaves only (leaf_boxes.h): leaf_code_bytes per reference, a
@@ -57,9 +60,9 @@ struct Bvh {
 
   MemoryBytes memory() const {
     MemoryBytes m;
-    m.aabb = aabb_nodes.size() * sizeof(AABBNode4);
-    m.quant = quant_nodes.size() * sizeof(QuantNode4);
-    m.obb = obb_nodes.size() * sizeof(OBBNode4);
+    m.aabb = aabb_nodes.size() * sizeof(AABBNode<W>);
+    m.quant = quant_nodes.size() * sizeof(QuantNode<W>);
+    m.obb = obb_nodes.size() * sizeof(OBBNode<W>);
     m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;
@@ -70,5 +73,9 @@ struct Bvh {
   /// reference: the same hash means the same tree, byte for byte.
   uint64_t hash() const;
 };
+using Bvh = BvhOf<4>;
+using Bvh8 = BvhOf<8>;
+extern template struct BvhOf<4>;
+extern template struct BvhOf<8>;
 
 }  // namespace hb

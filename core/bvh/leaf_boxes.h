@@ -65,13 +65,24 @@ inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
   return l;
 }
 
-/// The leaf rays of an OBB node's four children in place of the rays in
-/// their unit boxes (lane by lane as grid_coord and grid_inv_dir); lane i
-/// then reads as UnitRays4::leaf_ray(i).
-template <bool Simd>
-[[gnu::always_inline]] inline void to_leaf_rays(UnitRays4& u) {
+/// The leaf rays of an OBB node's W children in place of the rays in their
+/// unit boxes (lane by lane as grid_coord and grid_inv_dir); lane i then
+/// reads as UnitRays::leaf_ray(i).
+template <bool Simd, int W>
+[[gnu::always_inline]] inline void to_leaf_rays(UnitRays<W>& u) {
+#if defined(__AVX2__)
+  if constexpr (Simd && W == 8) {
+    for (int a = 0; a < 3; ++a) {
+      const __m256 o = _mm256_load_ps(u.o[a]), id = _mm256_load_ps(u.inv_dir[a]);
+      _mm256_store_ps(u.o[a], _mm256_add_ps(_mm256_mul_ps(o, _mm256_set1_ps(kLeafGridScale)),
+                                            _mm256_set1_ps(kLeafGridOffset)));
+      _mm256_store_ps(u.inv_dir[a], _mm256_mul_ps(id, _mm256_set1_ps(1.0f / kLeafGridScale)));
+    }
+    return;
+  }
+#endif
 #if defined(__SSE2__)
-  if constexpr (Simd) {
+  if constexpr (Simd && W == 4) {
     for (int a = 0; a < 3; ++a) {
       const __m128 o = _mm_load_ps(u.o[a]), id = _mm_load_ps(u.inv_dir[a]);
       _mm_store_ps(u.o[a], _mm_add_ps(_mm_mul_ps(o, _mm_set1_ps(kLeafGridScale)), _mm_set1_ps(kLeafGridOffset)));
@@ -81,7 +92,7 @@ template <bool Simd>
   }
 #endif
   for (int a = 0; a < 3; ++a)
-    for (int i = 0; i < 4; ++i) u.o[a][i] = grid_coord(u.o[a][i]), u.inv_dir[a][i] = grid_inv_dir(u.inv_dir[a][i]);
+    for (int i = 0; i < W; ++i) u.o[a][i] = grid_coord(u.o[a][i]), u.inv_dir[a][i] = grid_inv_dir(u.inv_dir[a][i]);
 }
 
 /// Codes of segments refs[0 … n) in the frame `f` (an OBB; an AABB is one
@@ -162,20 +173,6 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 }
 
 #if defined(__AVX2__)
-namespace detail {
-/// detail::slab in eight lanes; returns the lanes that pass.
-[[gnu::always_inline]] inline unsigned slab8(__m256 t0x, __m256 t1x, __m256 t0y, __m256 t1y, __m256 t0z, __m256 t1z,
-                                             float tnear, float tfar) {
-  auto smin = [](__m256 a, __m256 b) { return _mm256_min_ps(b, a); };
-  auto smax = [](__m256 a, __m256 b) { return _mm256_max_ps(b, a); };
-  const __m256 lo = smax(smax(_mm256_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
-  const __m256 hi = smin(smin(_mm256_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
-  const __m256 ok = _mm256_or_ps(_mm256_cmp_ps(lo, _mm256_mul_ps(hi, _mm256_set1_ps(kSlabSlack)), _CMP_LE_OQ),
-                                 _mm256_cmp_ps(lo, hi, _CMP_LE_OQ));
-  return unsigned(_mm256_movemask_ps(ok));
-}
-}  // namespace detail
-
 /// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
 [[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
                                                      float tfar) {

@@ -1,7 +1,8 @@
-// A ray against the four children of a node, for each layout: the scalar
-// reference and a 4-wide SSE version that performs the same operations per
-// lane in the same order (std::min(a, b) is _mm_min_ps(b, a), likewise max),
-// so both accept the same children with the same entry distances, bit for bit.
+// A ray against the W children of a node, for each layout: the scalar
+// reference and a W-wide SIMD version (SSE for 4, AVX for 8) that performs
+// the same operations per lane in the same order (std::min(a, b) is
+// _mm_min_ps(b, a), likewise max), so both accept the same children with the
+// same entry distances, bit for bit.
 #pragma once
 
 #include <algorithm>
@@ -17,9 +18,10 @@
 namespace hb {
 
 /// Which children the ray enters (bit i), and where.
+template <int W>
 struct ChildHits {
   int mask = 0;
-  float entry[4];
+  alignas(4 * W) float entry[W];
 };
 
 /// A ray in a boxed leaf's grid coordinates (leaf_boxes.h): o[a] + t / rd[a]
@@ -29,14 +31,16 @@ struct LeafRay {
   float rd[3];
 };
 
-/// The ray in each of an OBB node's four child unit boxes: origin o' = M·o + T
+/// The ray in each of an OBB node's W child unit boxes: origin o' = M·o + T
 /// and inverse direction 1 / (M·d), lane i for child i. Boxed leaves
 /// (leaf_boxes.h) take it, in their grid, as their frame.
-struct UnitRays4 {
-  alignas(16) float o[3][4];
-  alignas(16) float inv_dir[3][4];
+template <int W>
+struct UnitRays {
+  alignas(4 * W) float o[3][W];
+  alignas(4 * W) float inv_dir[3][W];
   LeafRay leaf_ray(int i) const { return {{o[0][i], o[1][i], o[2][i]}, {inv_dir[0][i], inv_dir[1][i], inv_dir[2][i]}}; }
 };
+using UnitRays4 = UnitRays<4>;
 
 namespace detail {
 
@@ -96,25 +100,61 @@ inline __m128 smax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
                _mm_mul_ps(_mm_sub_ps(ly, oy), iy), _mm_mul_ps(_mm_sub_ps(uy, oy), iy),
                _mm_mul_ps(_mm_sub_ps(lz, oz), iz), _mm_mul_ps(_mm_sub_ps(uz, oz), iz), r.ray.tnear, tfar, entry);
 }
+
+// ---- eight lanes (8-wide nodes, and the boxes of boxed leaves) -------------
+
+[[gnu::always_inline]] inline int live_children(const NodeRef (&child)[8]) {
+  const NodeRef(&lo)[4] = *reinterpret_cast<const NodeRef(*)[4]>(&child[0]);
+  const NodeRef(&hi)[4] = *reinterpret_cast<const NodeRef(*)[4]>(&child[4]);
+  return live_children(lo) | (live_children(hi) << 4);
+}
+
+inline __m256 smin(__m256 a, __m256 b) { return _mm256_min_ps(b, a); }
+inline __m256 smax(__m256 a, __m256 b) { return _mm256_max_ps(b, a); }
+
+/// detail::slab in eight lanes; returns the lanes that pass, and their entry
+/// distances where `entry` is given.
+[[gnu::always_inline]] inline unsigned slab8(__m256 t0x, __m256 t1x, __m256 t0y, __m256 t1y, __m256 t0z,
+                                             __m256 t1z, float tnear, float tfar, float* entry = nullptr) {
+  const __m256 lo = smax(smax(_mm256_set1_ps(tnear), smin(t0x, t1x)), smax(smin(t0y, t1y), smin(t0z, t1z)));
+  const __m256 hi = smin(smin(_mm256_set1_ps(tfar), smax(t0x, t1x)), smin(smax(t0y, t1y), smax(t0z, t1z)));
+  if (entry) _mm256_storeu_ps(entry, lo);
+  const __m256 ok = _mm256_or_ps(_mm256_cmp_ps(lo, _mm256_mul_ps(hi, _mm256_set1_ps(kSlabSlack)), _CMP_LE_OQ),
+                                 _mm256_cmp_ps(lo, hi, _CMP_LE_OQ));
+  return unsigned(_mm256_movemask_ps(ok));
+}
+
+/// Slab distances of eight boxes given their bounds per axis.
+[[gnu::always_inline]] inline int slab_boxes8(const RayPrecomp& r, __m256 lx, __m256 ux, __m256 ly, __m256 uy,
+                                              __m256 lz, __m256 uz, float tfar, float* entry) {
+  const __m256 ox = _mm256_set1_ps(r.ray.org.x), oy = _mm256_set1_ps(r.ray.org.y), oz = _mm256_set1_ps(r.ray.org.z);
+  const __m256 ix = _mm256_set1_ps(r.inv_dir.x), iy = _mm256_set1_ps(r.inv_dir.y), iz = _mm256_set1_ps(r.inv_dir.z);
+  return int(slab8(_mm256_mul_ps(_mm256_sub_ps(lx, ox), ix), _mm256_mul_ps(_mm256_sub_ps(ux, ox), ix),
+                   _mm256_mul_ps(_mm256_sub_ps(ly, oy), iy), _mm256_mul_ps(_mm256_sub_ps(uy, oy), iy),
+                   _mm256_mul_ps(_mm256_sub_ps(lz, oz), iz), _mm256_mul_ps(_mm256_sub_ps(uz, oz), iz), r.ray.tnear,
+                   tfar, entry));
+}
 #endif
 
 }  // namespace detail
 
-// ---- AABBNode4 ------------------------------------------------------------
+// ---- AABB nodes ------------------------------------------------------------
 
-inline ChildHits intersect_children_scalar(const AABBNode4& n, const RayPrecomp& r, float tfar) {
-  ChildHits h;
-  for (int i = 0; i < 4; ++i)
+template <int W>
+ChildHits<W> intersect_children_scalar(const AABBNode<W>& n, const RayPrecomp& r, float tfar) {
+  ChildHits<W> h;
+  for (int i = 0; i < W; ++i)
     if (!n.child[i].is_empty() && detail::slab_box(r, n.box(i), tfar, h.entry[i])) h.mask |= 1 << i;
   return h;
 }
 
-// ---- QuantNode4: child boxes decoded from the parent's box (the frame) -----
+// ---- Quantized nodes: child boxes decoded from the parent's box (the frame) --
 
-inline ChildHits intersect_children_scalar(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
-                                           Box3f (&boxes)[4]) {
-  ChildHits h;
-  for (int i = 0; i < 4; ++i) {
+template <int W>
+ChildHits<W> intersect_children_scalar(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                       Box3f (&boxes)[W]) {
+  ChildHits<W> h;
+  for (int i = 0; i < W; ++i) {
     if (n.child[i].is_empty()) continue;
     boxes[i] = decode_child_box(n, i, frame);
     if (detail::slab_box(r, boxes[i], tfar, h.entry[i])) h.mask |= 1 << i;
@@ -122,14 +162,15 @@ inline ChildHits intersect_children_scalar(const QuantNode4& n, const Box3f& fra
   return h;
 }
 
-// ---- OBBNode4: the ray taken into each child's unit-box space --------------
+// ---- OBB nodes: the ray taken into each child's unit-box space ---------------
 
 /// `unit`, when given, receives the ray in every live child's unit box.
-inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& r, float tfar,
-                                           UnitRays4* unit = nullptr) {
-  ChildHits h;
+template <int W>
+ChildHits<W> intersect_children_scalar(const OBBNode<W>& n, const RayPrecomp& r, float tfar,
+                                       UnitRays<W>* unit = nullptr) {
+  ChildHits<W> h;
   const Vec3f o = r.ray.org, d = r.ray.dir;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < W; ++i) {
     if (n.child[i].is_empty()) continue;
     // o' = M·o + T, d' = M·d.
     float oo[3], idd[3];
@@ -148,8 +189,20 @@ inline ChildHits intersect_children_scalar(const OBBNode4& n, const RayPrecomp& 
 #if defined(__AVX2__)
 inline constexpr bool kSimdNodes = true;
 
-[[gnu::always_inline]] inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
-  ChildHits h;
+namespace detail {
+/// The decoded boxes of the entered children, from bounds stored by axis
+/// (lower x, y, z, upper x, y, z) and lane.
+template <int W>
+[[gnu::always_inline]] inline void entered_boxes(const float (&b)[6][W], int mask, Box3f (&boxes)[W]) {
+  for (int m = mask; m; m &= m - 1) {
+    const int i = __builtin_ctz(m);
+    boxes[i] = {{b[0][i], b[1][i], b[2][i]}, {b[3][i], b[4][i], b[5][i]}};
+  }
+}
+}  // namespace detail
+
+[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+  ChildHits<4> h;
   h.mask = detail::slab_boxes4(r, _mm_load_ps(n.lower_x), _mm_load_ps(n.upper_x), _mm_load_ps(n.lower_y),
                                _mm_load_ps(n.upper_y), _mm_load_ps(n.lower_z), _mm_load_ps(n.upper_z), tfar,
                                h.entry) &
@@ -157,7 +210,17 @@ inline constexpr bool kSimdNodes = true;
   return h;
 }
 
-[[gnu::always_inline]] inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+[[gnu::always_inline]] inline ChildHits<8> intersect_children_simd(const AABBNode<8>& n, const RayPrecomp& r,
+                                                                   float tfar) {
+  ChildHits<8> h;
+  h.mask = detail::slab_boxes8(r, _mm256_load_ps(n.lower_x), _mm256_load_ps(n.upper_x), _mm256_load_ps(n.lower_y),
+                               _mm256_load_ps(n.upper_y), _mm256_load_ps(n.lower_z), _mm256_load_ps(n.upper_z), tfar,
+                               h.entry) &
+           detail::live_children(n.child);
+  return h;
+}
+
+[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
                                          Box3f (&boxes)[4]) {
   // decode_lower(lo, step, q) = lo + float(q)·step; decode_upper = hi − float(255 − q)·step.
   auto q4 = [](const uint8_t* q) {
@@ -176,22 +239,46 @@ inline constexpr bool kSimdNodes = true;
   axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);
   axis(frame.lower.y, frame.upper.y, n.lower_y, n.upper_y, ly, uy);
   axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
-  ChildHits h;
+  ChildHits<4> h;
   h.mask = detail::slab_boxes4(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(n.child);
   if (h.mask) {
     alignas(16) float b[6][4];
     _mm_store_ps(b[0], lx), _mm_store_ps(b[1], ly), _mm_store_ps(b[2], lz);
     _mm_store_ps(b[3], ux), _mm_store_ps(b[4], uy), _mm_store_ps(b[5], uz);
-    for (int m = h.mask; m; m &= m - 1) {
-      int i = __builtin_ctz(m);
-      boxes[i] = {{b[0][i], b[1][i], b[2][i]}, {b[3][i], b[4][i], b[5][i]}};
-    }
+    detail::entered_boxes(b, h.mask, boxes);
   }
   return h;
 }
 
-[[gnu::always_inline]] inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
-                                                                UnitRays4* unit = nullptr) {
+[[gnu::always_inline]] inline ChildHits<8> intersect_children_simd(const QuantNode<8>& n, const Box3f& frame,
+                                                                   const RayPrecomp& r, float tfar, Box3f (&boxes)[8]) {
+  // As the 4-wide test, eight codes per load.
+  auto codes = [](const uint8_t* q) {
+    return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)));
+  };
+  auto axis = [&](float lo, float hi, const uint8_t* ql, const uint8_t* qu, __m256& l, __m256& u) {
+    const __m256 step = _mm256_set1_ps(quant_step(lo, hi));
+    l = _mm256_add_ps(_mm256_set1_ps(lo), _mm256_mul_ps(_mm256_cvtepi32_ps(codes(ql)), step));
+    const __m256 nq = _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_set1_epi32(255), codes(qu)));
+    u = _mm256_sub_ps(_mm256_set1_ps(hi), _mm256_mul_ps(nq, step));
+  };
+  __m256 lx, ux, ly, uy, lz, uz;
+  axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);
+  axis(frame.lower.y, frame.upper.y, n.lower_y, n.upper_y, ly, uy);
+  axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
+  ChildHits<8> h;
+  h.mask = detail::slab_boxes8(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(n.child);
+  if (h.mask) {
+    alignas(32) float b[6][8];
+    _mm256_store_ps(b[0], lx), _mm256_store_ps(b[1], ly), _mm256_store_ps(b[2], lz);
+    _mm256_store_ps(b[3], ux), _mm256_store_ps(b[4], uy), _mm256_store_ps(b[5], uz);
+    detail::entered_boxes(b, h.mask, boxes);
+  }
+  return h;
+}
+
+[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
+                                                                   UnitRays4* unit = nullptr) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
   const __m128 dx = _mm_set1_ps(r.ray.dir.x), dy = _mm_set1_ps(r.ray.dir.y), dz = _mm_set1_ps(r.ray.dir.z);
   const __m128 one = _mm_set1_ps(1.0f), sign = _mm_set1_ps(-0.0f);
@@ -205,22 +292,48 @@ inline constexpr bool kSimdNodes = true;
     t0[k] = _mm_mul_ps(_mm_xor_ps(oo, sign), idd);
     t1[k] = _mm_mul_ps(_mm_sub_ps(one, oo), idd);
   }
-  ChildHits h;
+  ChildHits<4> h;
   h.mask = detail::slab4(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], r.ray.tnear, tfar, h.entry) &
+           detail::live_children(n.child);
+  return h;
+}
+
+[[gnu::always_inline]] inline ChildHits<8> intersect_children_simd(const OBBNode<8>& n, const RayPrecomp& r,
+                                                                   float tfar, UnitRays<8>* unit = nullptr) {
+  const __m256 ox = _mm256_set1_ps(r.ray.org.x), oy = _mm256_set1_ps(r.ray.org.y), oz = _mm256_set1_ps(r.ray.org.z);
+  const __m256 dx = _mm256_set1_ps(r.ray.dir.x), dy = _mm256_set1_ps(r.ray.dir.y), dz = _mm256_set1_ps(r.ray.dir.z);
+  const __m256 one = _mm256_set1_ps(1.0f), sign = _mm256_set1_ps(-0.0f);
+  __m256 t0[3], t1[3];
+  for (int k = 0; k < 3; ++k) {
+    const __m256 m0 = _mm256_load_ps(n.m[k][0]), m1 = _mm256_load_ps(n.m[k][1]), m2 = _mm256_load_ps(n.m[k][2]);
+    const __m256 oo = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, ox), _mm256_mul_ps(m1, oy)), _mm256_mul_ps(m2, oz)),
+        _mm256_load_ps(n.m[k][3]));
+    const __m256 idd = _mm256_div_ps(
+        one, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, dx), _mm256_mul_ps(m1, dy)), _mm256_mul_ps(m2, dz)));
+    if (unit) _mm256_store_ps(unit->o[k], oo), _mm256_store_ps(unit->inv_dir[k], idd);
+    t0[k] = _mm256_mul_ps(_mm256_xor_ps(oo, sign), idd);
+    t1[k] = _mm256_mul_ps(_mm256_sub_ps(one, oo), idd);
+  }
+  ChildHits<8> h;
+  h.mask = int(detail::slab8(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], r.ray.tnear, tfar, h.entry)) &
            detail::live_children(n.child);
   return h;
 }
 #else
 inline constexpr bool kSimdNodes = false;
-inline ChildHits intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
+template <int W>
+ChildHits<W> intersect_children_simd(const AABBNode<W>& n, const RayPrecomp& r, float tfar) {
   return intersect_children_scalar(n, r, tfar);
 }
-inline ChildHits intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
-                                         Box3f (&boxes)[4]) {
+template <int W>
+ChildHits<W> intersect_children_simd(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                     Box3f (&boxes)[W]) {
   return intersect_children_scalar(n, frame, r, tfar, boxes);
 }
-inline ChildHits intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
-                                         UnitRays4* unit = nullptr) {
+template <int W>
+ChildHits<W> intersect_children_simd(const OBBNode<W>& n, const RayPrecomp& r, float tfar,
+                                     UnitRays<W>* unit = nullptr) {
   return intersect_children_scalar(n, r, tfar, unit);
 }
 #endif

@@ -1,6 +1,9 @@
 #include "core/bvh/node_writer.h"
 
+#include <string>
+
 #include "core/bvh/leaf_boxes.h"
+#include "core/error.h"
 
 namespace hb {
 
@@ -18,9 +21,10 @@ void obb_to_unit_box(const OrientedBox& obb, float m[3][4]) {
 
 namespace {
 
+template <int W>
 class Writer {
  public:
-  Writer(const BuildTree& tree, const std::vector<Curve>& curves, const LayoutConfig& layout, Bvh& bvh)
+  Writer(const BuildTree& tree, const std::vector<Curve>& curves, const LayoutConfig& layout, BvhOf<W>& bvh)
       : tree_(tree), curves_(curves), layout_(layout), bvh_(bvh) {}
 
   /// Algorithm 2 (COMPRESS). The recursive call there passes
@@ -34,12 +38,14 @@ class Writer {
   NodeRef write(const BuildChild& c, bool parent_uses_obb, const Box3f& own_box, const OrientedBox* own_obb = nullptr) {
     if (c.leaf) return write_leaf(c, own_obb ? *own_obb : OrientedBox{Frame{}, own_box});
     const BuildNode& n = tree_.nodes[c.index];
+    if (n.child_count > W)
+      throw Error("a node of " + std::to_string(n.child_count) + " children in a " + std::to_string(W) + "-wide layout");
     if (n.oriented) {
       uint64_t id = bvh_.obb_nodes.size();
       bvh_.obb_nodes.emplace_back();
-      OBBNode4 node{};
+      OBBNode<W> node{};
       float m[3][4];
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < W; ++i) {
         if (i < n.child_count) {
           obb_to_unit_box(tree_.obbs[n.obbs][i], m);
         } else {  // empty slot: a box no ray reaches (it is also marked empty)
@@ -56,10 +62,10 @@ class Writer {
     if (layout_.quantize && !parent_uses_obb) {
       uint64_t id = bvh_.quant_nodes.size();
       bvh_.quant_nodes.emplace_back();
-      QuantNode4 node{};
+      QuantNode<W> node{};
       Vec3f step{quant_step(own_box.lower.x, own_box.upper.x), quant_step(own_box.lower.y, own_box.upper.y),
                  quant_step(own_box.lower.z, own_box.upper.z)};
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < W; ++i) {
         if (i >= n.child_count) {
           node.lower_x[i] = node.lower_y[i] = node.lower_z[i] = 255;
           node.upper_x[i] = node.upper_y[i] = node.upper_z[i] = 0;
@@ -81,8 +87,8 @@ class Writer {
     }
     uint64_t id = bvh_.aabb_nodes.size();
     bvh_.aabb_nodes.emplace_back();
-    AABBNode4 node{};
-    for (int i = 0; i < 4; ++i) {
+    AABBNode<W> node{};
+    for (int i = 0; i < W; ++i) {
       if (i < n.child_count) {
         node.set_box(i, n.child[i].aabb);
         node.child[i] = write(n.child[i], false, n.child[i].aabb);
@@ -99,7 +105,7 @@ class Writer {
   const BuildTree& tree_;
   const std::vector<Curve>& curves_;
   const LayoutConfig& layout_;
-  Bvh& bvh_;
+  BvhOf<W>& bvh_;
 
   NodeRef write_leaf(const BuildChild& c, const OrientedBox& frame) {
     if (c.count == 0) return NodeRef{};
@@ -122,7 +128,8 @@ class Writer {
 /// curve and points the leaf references at it: a leaf's curves, and those of
 /// leaves near it in the tree, then lie together in memory. Every curve has at
 /// least one segment, so the copy holds all of them.
-void store_curves_in_leaf_order(Bvh& bvh) {
+template <int W>
+void store_curves_in_leaf_order(BvhOf<W>& bvh) {
   const std::vector<Curve>& model = *bvh.curves;
   constexpr uint32_t kUnplaced = ~0u;
   std::vector<uint32_t> place(model.size(), kUnplaced);
@@ -143,16 +150,17 @@ void store_curves_in_leaf_order(Bvh& bvh) {
 
 }  // namespace
 
-Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
-                const LayoutConfig& layout) {
-  Bvh bvh;
+template <int W>
+BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
+                     const LayoutConfig& layout) {
+  BvhOf<W> bvh;
   bvh.curves = std::move(curves);
   bvh.levels = levels;
   bvh.root_box = tree.root.aabb;
   bvh.leaf_refs.reserve(tree.prims.size());
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
-  bvh.root = Writer(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
+  bvh.root = Writer<W>(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
   bvh.leaf_layout = layout.leaf;
   // The 8-wide box tests read up to 14 bytes past a leaf's codes.
   if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
@@ -165,5 +173,8 @@ Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>>
   store_curves_in_leaf_order(bvh);
   return bvh;
 }
+
+template Bvh write_nodes<4>(const BuildTree&, std::shared_ptr<const std::vector<Curve>>, unsigned, const LayoutConfig&);
+template Bvh8 write_nodes<8>(const BuildTree&, std::shared_ptr<const std::vector<Curve>>, unsigned, const LayoutConfig&);
 
 }  // namespace hb

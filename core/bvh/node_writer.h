@@ -10,7 +10,7 @@
 namespace hb {
 
 struct LayoutConfig {
-  /// Store AABB nodes whose parent is an AABB node as QuantNode4 (Algorithm 2).
+  /// Store AABB nodes whose parent is an AABB node quantized (Algorithm 2).
   bool quantize = false;
   /// Give every segment a box in its leaf's frame (leaf_boxes.h), our
   /// extension; the paper's leaves hold references only.
@@ -20,10 +20,12 @@ struct LayoutConfig {
 /// Writes the nodes depth first from the root, children in order, so the
 /// arrays depend only on the tree; then the curves, copied in the order the
 /// leaves first reach them (Bvh::curve_ids keeps their model indices).
-Bvh write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
-                const LayoutConfig& layout);
+/// W is the tree's width: every node has at most W children.
+template <int W>
+BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves, unsigned levels,
+                     const LayoutConfig& layout);
 
-/// The affine map of an OBB onto the unit box, as OBBNode4 stores it, with
+/// The affine map of an OBB onto the unit box, as OBB nodes store it, with
 /// zero extents widened so the map stays invertible.
 void obb_to_unit_box(const OrientedBox& obb, float m[3][4]);
 

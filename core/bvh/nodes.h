@@ -1,8 +1,10 @@
-// The three 4-wide node layouts of Martinek et al. 2018 (Sections 3.2, 3.3)
-// with the byte counts the paper states. Fields are structure-of-arrays over
-// the four children so a SIMD kernel loads one field for all four at once.
+// The three node layouts of Martinek et al. 2018 (Sections 3.2, 3.3), 4-wide
+// with the byte counts the paper states, and the same layouts 8-wide (our
+// extension, as Embree's BVH8 on AVX2). Fields are structure-of-arrays over
+// the W children so a SIMD kernel loads one field for all of them at once.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -11,16 +13,20 @@
 
 namespace hb {
 
+/// Branching factors a hierarchy may have: the paper's 4 and our 8.
+inline constexpr int kMaxWidth = 8;
+
 /// AABB node (Section 3.2): "an AABB consumes 128 bytes (96 bytes for the
-/// bounds and 32 bytes for the four child pointers)".
-struct alignas(64) AABBNode4 {
-  float lower_x[4];  ///< 16 B  box minima, x, one per child
-  float upper_x[4];  ///< 16 B
-  float lower_y[4];  ///< 16 B
-  float upper_y[4];  ///< 16 B
-  float lower_z[4];  ///< 16 B
-  float upper_z[4];  ///< 16 B  (96 B of bounds)
-  NodeRef child[4];  ///< 32 B
+/// bounds and 32 bytes for the four child pointers)" (W = 4; 256 B for W = 8).
+template <int W>
+struct alignas(64) AABBNode {
+  float lower_x[W];  ///< box minima, x, one per child
+  float upper_x[W];
+  float lower_y[W];
+  float upper_y[W];
+  float lower_z[W];
+  float upper_z[W];  ///< (24·W B of bounds)
+  NodeRef child[W];  ///< 8·W B
 
   Box3f box(int i) const { return {{lower_x[i], lower_y[i], lower_z[i]}, {upper_x[i], upper_y[i], upper_z[i]}}; }
   void set_box(int i, const Box3f& b) {
@@ -28,33 +34,41 @@ struct alignas(64) AABBNode4 {
     upper_x[i] = b.upper.x; upper_y[i] = b.upper.y; upper_z[i] = b.upper.z;
   }
 };
+using AABBNode4 = AABBNode<4>;
 static_assert(sizeof(AABBNode4) == 128, "Padding issue? The paper's AABB node is 128 B");
+static_assert(sizeof(AABBNode<8>) == 256);
 
 /// OBB node (Section 3.2): "an OBB consumes almost twice as much, i.e. 224
 /// bytes (192 bytes for the transformation matrices as well as 32 bytes for its
-/// children)". Child i's matrix maps world space affinely onto the unit box
-/// [0,1]^3 that bounds the child: p' = M·p + T. The ray parameter t is the same
-/// in both spaces, so hits compare without conversion.
-struct alignas(32) OBBNode4 {
-  float m[3][4][4];  ///< 192 B  m[row][col][child]; col 3 is the translation T
-  NodeRef child[4];  ///< 32 B
+/// children)" (W = 4; 448 B for W = 8). Child i's matrix maps world space
+/// affinely onto the unit box [0,1]^3 that bounds the child: p' = M·p + T. The
+/// ray parameter t is the same in both spaces, so hits compare without conversion.
+template <int W>
+struct alignas(32) OBBNode {
+  float m[3][4][W];  ///< 48·W B  m[row][col][child]; col 3 is the translation T
+  NodeRef child[W];  ///< 8·W B
 };
+using OBBNode4 = OBBNode<4>;
 static_assert(sizeof(OBBNode4) == 224, "Padding issue? The paper's OBB node is 224 B");
+static_assert(sizeof(OBBNode<8>) == 448);
 
 /// Quantized AABB node (Section 3.3): "56 bytes per quantized AABB (24 bytes
-/// for the bounds and 32 bytes for the four child pointers)". Child boxes are
-/// 8-bit grid coordinates in the node's own box, which traversal knows from the
-/// parent (it is carried on the stack): no frame is stored.
-struct alignas(8) QuantNode4 {
-  uint8_t lower_x[4];  ///< 4 B
-  uint8_t upper_x[4];  ///< 4 B
-  uint8_t lower_y[4];  ///< 4 B
-  uint8_t upper_y[4];  ///< 4 B
-  uint8_t lower_z[4];  ///< 4 B
-  uint8_t upper_z[4];  ///< 4 B  (24 B of bounds)
-  NodeRef child[4];    ///< 32 B
+/// for the bounds and 32 bytes for the four child pointers)" (W = 4; 112 B for
+/// W = 8). Child boxes are 8-bit grid coordinates in the node's own box, which
+/// traversal knows from the parent (it is carried on the stack): no frame is stored.
+template <int W>
+struct alignas(8) QuantNode {
+  uint8_t lower_x[W];
+  uint8_t upper_x[W];
+  uint8_t lower_y[W];
+  uint8_t upper_y[W];
+  uint8_t lower_z[W];
+  uint8_t upper_z[W];  ///< (6·W B of bounds)
+  NodeRef child[W];    ///< 8·W B
 };
+using QuantNode4 = QuantNode<4>;
 static_assert(sizeof(QuantNode4) == 56, "Padding issue? The paper's quantized node is 56 B");
+static_assert(sizeof(QuantNode<8>) == 112);
 
 /// Decoding of 8-bit coordinates on the frame [lo, hi] of one axis with 255
 /// steps. Lower bounds count up from lo and upper bounds down from hi, so q = 0
@@ -83,7 +97,8 @@ inline uint8_t encode_upper(float hi, float step, float v) {
 }
 
 /// Child i's box decoded in the node's frame `frame` (the node's own box).
-inline Box3f decode_child_box(const QuantNode4& n, int i, const Box3f& frame) {
+template <int W>
+Box3f decode_child_box(const QuantNode<W>& n, int i, const Box3f& frame) {
   Vec3f step{quant_step(frame.lower.x, frame.upper.x), quant_step(frame.lower.y, frame.upper.y),
              quant_step(frame.lower.z, frame.upper.z)};
   return {{decode_lower(frame.lower.x, step.x, n.lower_x[i]), decode_lower(frame.lower.y, step.y, n.lower_y[i]),

@@ -8,7 +8,8 @@ namespace {
 
 /// Half area of the box that OBB child i's unit-box map describes: each row of
 /// the map is an axis divided by that axis's extent.
-float obb_half_area(const OBBNode4& n, int i) {
+template <int W>
+float obb_half_area(const OBBNode<W>& n, int i) {
   float e[3];
   for (int r = 0; r < 3; ++r) {
     float len = std::sqrt(n.m[r][0][i] * n.m[r][0][i] + n.m[r][1][i] * n.m[r][1][i] + n.m[r][2][i] * n.m[r][2][i]);
@@ -17,8 +18,9 @@ float obb_half_area(const OBBNode4& n, int i) {
   return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
 
+template <int W>
 struct Walker {
-  const Bvh& bvh;
+  const BvhOf<W>& bvh;
   const SahCosts& costs;
   BvhStatistics s;
 
@@ -34,18 +36,18 @@ struct Walker {
       case NodeType::aabb: {
         ++s.aabb_nodes;
         s.sah_cost += costs.aabb_node * area;
-        const AABBNode4& n = bvh.aabb_nodes[ref.index()];
+        const AABBNode<W>& n = bvh.aabb_nodes[ref.index()];
         unsigned d = 0;
-        for (int i = 0; i < 4; ++i)
+        for (int i = 0; i < W; ++i)
           if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], n.box(i), n.box(i).half_area()));
         return d + 1;
       }
       case NodeType::quant: {
         ++s.quant_nodes;
         s.sah_cost += costs.aabb_node * area;
-        const QuantNode4& n = bvh.quant_nodes[ref.index()];
+        const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
         unsigned d = 0;
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < W; ++i) {
           if (n.child[i].is_empty()) continue;
           Box3f b = decode_child_box(n, i, box);
           d = std::max(d, walk(n.child[i], b, b.half_area()));
@@ -55,9 +57,9 @@ struct Walker {
       case NodeType::obb: {
         ++s.obb_nodes;
         s.sah_cost += costs.obb_node * area;
-        const OBBNode4& n = bvh.obb_nodes[ref.index()];
+        const OBBNode<W>& n = bvh.obb_nodes[ref.index()];
         unsigned d = 0;
-        for (int i = 0; i < 4; ++i)
+        for (int i = 0; i < W; ++i)
           if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], Box3f{}, obb_half_area(n, i)));
         return d + 1;
       }
@@ -68,12 +70,16 @@ struct Walker {
 
 }  // namespace
 
-BvhStatistics compute_statistics(const Bvh& bvh, const SahCosts& costs) {
-  Walker w{bvh, costs, {}};
+template <int W>
+BvhStatistics compute_statistics(const BvhOf<W>& bvh, const SahCosts& costs) {
+  Walker<W> w{bvh, costs, {}};
   double root_area = bvh.root_box.half_area();
   w.s.depth = w.walk(bvh.root, bvh.root_box, root_area);
   if (root_area > 0) w.s.sah_cost /= root_area;
   return w.s;
 }
+
+template BvhStatistics compute_statistics(const Bvh&, const SahCosts&);
+template BvhStatistics compute_statistics(const Bvh8&, const SahCosts&);
 
 }  // namespace hb

@@ -19,6 +19,7 @@ struct BvhStatistics {
   double sah_cost = 0;
 };
 
-BvhStatistics compute_statistics(const Bvh& bvh, const SahCosts& costs = {});
+template <int W>
+BvhStatistics compute_statistics(const BvhOf<W>& bvh, const SahCosts& costs = {});
 
 }  // namespace hb

@@ -23,9 +23,9 @@ namespace hb {
 
 /// Exact per-ray-set counters (sums over rays).
 struct TraversalCounters {
-  uint64_t visits_aabb = 0;    ///< AABBNode4 visited (its four boxes tested)
-  uint64_t visits_quant = 0;   ///< QuantNode4 visited
-  uint64_t visits_obb = 0;     ///< OBBNode4 visited
+  uint64_t visits_aabb = 0;    ///< AABB nodes visited (all their boxes tested)
+  uint64_t visits_quant = 0;   ///< quantized nodes visited
+  uint64_t visits_obb = 0;     ///< OBB nodes visited
   uint64_t visits_leaf = 0;    ///< leaves visited
   uint64_t segment_tests = 0;  ///< segment references reached in leaves
   uint64_t segment_loads = 0;  ///< of those, the ones whose curve is loaded and culled (boxed leaves: box entered)
@@ -79,16 +79,20 @@ inline LeafRay as_leaf_ray(const ChildFrame& f) { return std::bit_cast<LeafRay>(
 
 /// The children of one node that the ray enters: reference, entry distance
 /// and frame (for quantized nodes and boxed leaves; any value for others).
+template <int W>
 struct Found {
   int n = 0;
-  NodeRef ref[4];
-  float entry[4];
-  ChildFrame frame[4];
+  NodeRef ref[W];
+  float entry[W];
+  ChildFrame frame[W];
 };
 
 }  // namespace detail
 
-inline constexpr int kTraversalStackSize = 256;
+/// Entries a traversal stack of W-wide nodes may need: W − 1 per level on a
+/// path of at most 64 nodes (binned_sah_builder.cpp bounds the depth), plus one.
+inline constexpr int traversal_stack_size(int W) { return W == 4 ? 256 : 512; }
+static_assert(traversal_stack_size(4) >= 3 * 64 + 1 && traversal_stack_size(8) >= 7 * 64 + 1);
 
 namespace detail {
 
@@ -97,8 +101,8 @@ namespace detail {
 /// so the others skip all work for them. It descends into the nearest child
 /// directly and pushes the others far to near. A stack entry is 16 bytes;
 /// frames go to a parallel array.
-template <bool Count, bool Simd, bool Quant, LeafLayout Leaf>
-void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
+template <int W, bool Count, bool Simd, bool Quant, LeafLayout Leaf>
+void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
   constexpr bool Boxes = Leaf != LeafLayout::refs;
   constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
@@ -111,7 +115,7 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
                                Boxes ? reinterpret_cast<const char*>(bvh.leaf_boxes.data())
                                      : reinterpret_cast<const char*>(bvh.leaf_refs.data())};
   static constexpr unsigned kShift[4] = {3, 3, 3, 7};
-  static constexpr unsigned kStride[4] = {sizeof(AABBNode4), sizeof(OBBNode4), sizeof(QuantNode4),
+  static constexpr unsigned kStride[4] = {sizeof(AABBNode<W>), sizeof(OBBNode<W>), sizeof(QuantNode<W>),
                                           Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef))};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
     const unsigned t = unsigned(c.bits & 3u);  // empty children are never pushed
@@ -119,26 +123,34 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
     __builtin_prefetch(p);
     __builtin_prefetch(p + 64);
     __builtin_prefetch(p + 128);
+    if constexpr (W == 8) {  // an 8-wide AABB node spans 4 lines, an OBB node 7
+      __builtin_prefetch(p + 192);
+      if (t == unsigned(NodeType::obb)) {
+        __builtin_prefetch(p + 256);
+        __builtin_prefetch(p + 320);
+        __builtin_prefetch(p + 384);
+      }
+    }
   };
   auto needs_frame = [](NodeRef c) {
     return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
   const Curve* curves = bvh.curves->data();
-  RawArray<StackEntry, kTraversalStackSize> stack;
-  RawArray<ChildFrame, kTraversalStackSize> frames;
+  RawArray<StackEntry, traversal_stack_size(W)> stack;
+  RawArray<ChildFrame, traversal_stack_size(W)> frames;
   int sp = 0;
   NodeRef ref = bvh.root;
   // The frame of `ref`, if it needs one: the root's box, or the ray in it.
   ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray(r, bvh.root_box)) : as_frame(bvh.root_box);
-  Found f;
+  Found<W> f;
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
     f.n = 0;
     switch (ref.type()) {
       case NodeType::aabb: {
         if constexpr (Count) ++counters.visits_aabb;
-        const AABBNode4& n = bvh.aabb_nodes[ref.index()];
-        ChildHits h = Simd ? intersect_children_simd(n, r, tfar) : intersect_children_scalar(n, r, tfar);
+        const AABBNode<W>& n = bvh.aabb_nodes[ref.index()];
+        ChildHits<W> h = Simd ? intersect_children_simd(n, r, tfar) : intersect_children_scalar(n, r, tfar);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
@@ -151,10 +163,10 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
       }
       case NodeType::quant: {
         if constexpr (Count) ++counters.visits_quant;
-        const QuantNode4& n = bvh.quant_nodes[ref.index()];
-        Box3f boxes[4];
+        const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
+        Box3f boxes[W];
         const Box3f own = as_box(frame);
-        ChildHits h = Simd ? intersect_children_simd(n, own, r, tfar, boxes)
+        ChildHits<W> h = Simd ? intersect_children_simd(n, own, r, tfar, boxes)
                            : intersect_children_scalar(n, own, r, tfar, boxes);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
@@ -168,10 +180,10 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
       }
       case NodeType::obb: {
         if constexpr (Count) ++counters.visits_obb;
-        const OBBNode4& n = bvh.obb_nodes[ref.index()];
-        UnitRays4 unit;
-        UnitRays4* want = Boxes ? &unit : nullptr;
-        ChildHits h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
+        const OBBNode<W>& n = bvh.obb_nodes[ref.index()];
+        UnitRays<W> unit;
+        UnitRays<W>* want = Boxes ? &unit : nullptr;
+        ChildHits<W> h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
         if constexpr (Boxes) to_leaf_rays<Simd>(unit);
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
@@ -220,7 +232,8 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
     }
     if (f.n > 0) {
       // Nearest child next; the others pushed far to near.
-      int order[4] = {0, 1, 2, 3};
+      int order[W];
+      for (int i = 0; i < W; ++i) order[i] = i;
       for (int i = 1; i < f.n; ++i)
         for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
       for (int i = f.n - 1; i > 0; --i) {
@@ -249,13 +262,13 @@ void traverse_layout(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCou
 /// Closest hit of one ray. `hit` comes in as the best so far (usually none).
 /// Hits name the model's curve (Bvh::model_curve), which also breaks ties as
 /// brute force does.
-/// Simd selects the SSE node tests and the AVX piece test, which give the
+/// Simd selects the SIMD node tests and the AVX piece test, which give the
 /// scalar reference's hits bit for bit (tests/variants checks it).
-template <bool Count, bool Simd = true>
-void traverse(const Bvh& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
+template <bool Count, bool Simd = true, int W>
+void traverse(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   auto run = [&]<LeafLayout Leaf>() {
-    if (bvh.quant_nodes.empty()) detail::traverse_layout<Count, Simd, false, Leaf>(bvh, r, hit, counters);
-    else detail::traverse_layout<Count, Simd, true, Leaf>(bvh, r, hit, counters);
+    if (bvh.quant_nodes.empty()) detail::traverse_layout<W, Count, Simd, false, Leaf>(bvh, r, hit, counters);
+    else detail::traverse_layout<W, Count, Simd, true, Leaf>(bvh, r, hit, counters);
   };
   switch (bvh.leaf_layout) {
     case LeafLayout::refs: run.template operator()<LeafLayout::refs>(); break;

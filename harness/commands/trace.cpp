@@ -22,6 +22,7 @@ void add_trace(CLI::App& app) {
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
     std::string hair_accel = "default", max_isa, leaf;
+    unsigned width = 0;
     bool packets = false;
   };
   auto args = std::make_shared<Args>();
@@ -41,6 +42,8 @@ void add_trace(CLI::App& app) {
                   "our BVH variants only: refs (the paper's leaves, the default), boxes (every segment also "
                   "gets an 8-bit box in its leaf's frame) or obbs (an oriented box per segment); "
                   "`hairbench sweep --keys` says more");
+  sub->add_option("--width", args->width, "our BVH variants only: children per inner node, 4 (the paper's, the default) or 8")
+      ->check(CLI::IsMember({4u, 8u}));
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
@@ -67,6 +70,7 @@ void add_trace(CLI::App& app) {
       if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
       p.options["packets"] = args->packets;
       if (!args->leaf.empty()) p.options["leaf"] = args->leaf;
+      if (args->width) p.options["width"] = args->width;
       v = info.make();
       std::ostringstream what;
       what << "building " << info.name;

@@ -54,7 +54,7 @@ void run_node(benchmark::State& state, F test) {
   const NodeScene& s = node_scene();
   size_t i = 0;
   for (auto _ : state) {
-    ChildHits h = test(s, s.rays[i++ & 1023]);
+    const auto h = test(s, s.rays[i++ & 1023]);
     benchmark::DoNotOptimize(h);
   }
   state.SetItemsProcessed(int64_t(state.iterations()));

@@ -239,7 +239,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
-    bool ok = o.type == "bool" ? value.is_boolean() : value.is_string();
+    bool ok = o.type == "bool" ? value.is_boolean() : (o.type == "integer" ? value.is_number_integer() : value.is_string());
     if (!ok) s.fail(s.at(o.key), "expected " + o.type + ", got " + value.dump());
     v.options[o.key] = value;
     s.as_run[o.key] = value;

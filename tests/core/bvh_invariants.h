@@ -15,12 +15,14 @@ namespace hb::test {
 
 struct InvariantReport {
   std::vector<uint64_t> leaf_prims;  ///< every SegmentRef.bits found in leaves, with the model's curve index
+  int most_children = 0;             ///< the most live children of any inner node
   std::vector<std::string> errors;
 };
 
+template <int W>
 class BvhChecker {
  public:
-  BvhChecker(const Bvh& bvh, ObbPlacement obb, bool quantized, unsigned leaf_size)
+  BvhChecker(const BvhOf<W>& bvh, ObbPlacement obb, bool quantized, unsigned leaf_size)
       : bvh_(bvh), obb_(obb), quantized_(quantized), leaf_size_(leaf_size) {}
 
   InvariantReport run() {
@@ -29,7 +31,7 @@ class BvhChecker {
   }
 
  private:
-  const Bvh& bvh_;
+  const BvhOf<W>& bvh_;
   ObbPlacement obb_;
   bool quantized_;
   unsigned leaf_size_;
@@ -68,7 +70,7 @@ class BvhChecker {
     return b;
   }
 
-  void check_in_obb(NodeRef child, const OBBNode4& n, int i) {
+  void check_in_obb(NodeRef child, const OBBNode<W>& n, int i) {
     std::vector<SegmentRef> prims;
     collect(child, prims);
     for (SegmentRef r : prims) {
@@ -90,6 +92,13 @@ class BvhChecker {
     return r.type() == NodeType::aabb || r.type() == NodeType::obb || r.type() == NodeType::quant;
   }
 
+  template <class Node>
+  void count_children(const Node& n) {
+    int live = 0;
+    for (NodeRef c : n.child) live += !c.is_empty();
+    rep_.most_children = std::max(rep_.most_children, live);
+  }
+
   void walk(NodeRef ref, bool parent_obb, const Box3f& own_box, const void*, int, int depth) {
     if (depth > 200) return fail("depth beyond 200");
     switch (ref.type()) {
@@ -104,8 +113,9 @@ class BvhChecker {
         return;
       case NodeType::aabb: {
         if (quantized_ && !parent_obb) fail("full-precision AABB node under an AABB parent in a quantized layout");
-        const AABBNode4& n = bvh_.aabb_nodes[ref.index()];
-        for (int i = 0; i < 4; ++i) {
+        const AABBNode<W>& n = bvh_.aabb_nodes[ref.index()];
+        count_children(n);
+        for (int i = 0; i < W; ++i) {
           if (n.child[i].is_empty()) continue;
           if (!n.box(i).contains(true_box(n.child[i]))) fail("AABB child box does not hold its primitives");
           walk(n.child[i], false, n.box(i), nullptr, i, depth + 1);
@@ -115,8 +125,9 @@ class BvhChecker {
       case NodeType::quant: {
         if (!quantized_) fail("quantized node in a full-precision layout");
         if (parent_obb) fail("quantized node under an OBB node or at the root");
-        const QuantNode4& n = bvh_.quant_nodes[ref.index()];
-        for (int i = 0; i < 4; ++i) {
+        const QuantNode<W>& n = bvh_.quant_nodes[ref.index()];
+        count_children(n);
+        for (int i = 0; i < W; ++i) {
           if (n.child[i].is_empty()) continue;
           Box3f b = decode_child_box(n, i, own_box);
           if (!b.contains(true_box(n.child[i]))) fail("decoded quantized box does not hold its child");
@@ -126,9 +137,10 @@ class BvhChecker {
         return;
       }
       case NodeType::obb: {
-        const OBBNode4& n = bvh_.obb_nodes[ref.index()];
+        const OBBNode<W>& n = bvh_.obb_nodes[ref.index()];
+        count_children(n);
         if (obb_ == ObbPlacement::never) fail("OBB node where the policy allows none");
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < W; ++i) {
           if (obb_ == ObbPlacement::inner_only && !is_inner(n.child[i]))
             fail("OBB node with a leaf or empty child under the inner-only policy");
           if (n.child[i].is_empty()) continue;
@@ -141,10 +153,15 @@ class BvhChecker {
   }
 };
 
-/// Every check, with every primitive of `expected` in exactly one leaf.
-inline ::testing::AssertionResult holds_invariants(const Bvh& bvh, const std::vector<SegmentRef>& expected,
-                                                   ObbPlacement obb, bool quantized, unsigned leaf_size) {
-  InvariantReport rep = BvhChecker(bvh, obb, quantized, leaf_size).run();
+/// Every check, with every primitive of `expected` in exactly one leaf; for
+/// an 8-wide hierarchy of more than a few nodes, some node with more than
+/// four children (else the 8-wide code paths were never exercised).
+template <int W>
+::testing::AssertionResult holds_invariants(const BvhOf<W>& bvh, const std::vector<SegmentRef>& expected,
+                                            ObbPlacement obb, bool quantized, unsigned leaf_size) {
+  InvariantReport rep = BvhChecker<W>(bvh, obb, quantized, leaf_size).run();
+  if (W > 4 && expected.size() > 64 * leaf_size && rep.most_children <= 4)
+    rep.errors.push_back("no node of the " + std::to_string(W) + "-wide hierarchy has more than 4 children");
   std::vector<uint64_t> want;
   for (SegmentRef r : expected) want.push_back(r.bits);
   std::sort(want.begin(), want.end());

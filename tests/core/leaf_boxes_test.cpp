@@ -169,7 +169,7 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
           for (int i = 0; i < 4; ++i) node.m[row][c][i] = m[row][c];
       for (NodeRef& c : node.child) c = NodeRef::leaf(0, n);
       UnitRays4 unit;
-      const ChildHits h = intersect_children_simd(node, r, r.ray.tfar, &unit);
+      const ChildHits<4> h = intersect_children_simd(node, r, r.ray.tfar, &unit);
       EXPECT_EQ(h.mask, 15) << "trial " << trial << ": the ray passes through the leaf's box";
       to_leaf_rays<true>(unit);
       lr = unit.leaf_ray(2);

@@ -1,26 +1,118 @@
-// The SIMD node tests' occupancy mask: bit i exactly when child i is not an
-// empty slot, whatever the other children reference.
+// The SIMD node tests against the scalar reference, 4- and 8-wide: the same
+// children with bit-identical entry distances (and rays in the children's unit
+// boxes), for random nodes and rays, rays in slab planes included; and the
+// occupancy mask: bit i exactly when child i is not an empty slot.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "core/bvh/node_tests.h"
+#include "core/bvh/node_writer.h"
+#include "core/math/random.h"
 
 namespace hb {
 namespace {
 
 #if defined(__AVX2__)
-TEST(NodeTests, LiveChildrenMarksExactlyTheNonEmptySlots) {
-  // References of every type, with index bits set high and low.
-  const NodeRef used[] = {NodeRef::node(NodeType::aabb, 0), NodeRef::node(NodeType::obb, (uint64_t(1) << 60) - 1),
-                          NodeRef::node(NodeType::quant, 12345), NodeRef::leaf(0, 1),
-                          NodeRef::leaf((uint64_t(1) << 56) - 1, NodeRef::kMaxLeafSize)};
-  for (int pattern = 0; pattern < 16; ++pattern)
+const NodeRef kUsed[] = {NodeRef::node(NodeType::aabb, 0), NodeRef::node(NodeType::obb, (uint64_t(1) << 60) - 1),
+                         NodeRef::node(NodeType::quant, 12345), NodeRef::leaf(0, 1),
+                         NodeRef::leaf((uint64_t(1) << 56) - 1, NodeRef::kMaxLeafSize)};
+
+template <int W>
+void check_live_children() {
+  for (int pattern = 0; pattern < (1 << W); ++pattern)
     for (int pick = 0; pick < 5; ++pick) {
-      NodeRef child[4];
-      for (int i = 0; i < 4; ++i)
-        if (pattern & (1 << i)) child[i] = used[(pick + i) % 5];
+      NodeRef child[W];
+      for (int i = 0; i < W; ++i)
+        if (pattern & (1 << i)) child[i] = kUsed[(pick + i) % 5];
       EXPECT_EQ(detail::live_children(child), pattern) << "pattern " << pattern << " pick " << pick;
     }
 }
+
+TEST(NodeTests, LiveChildrenMarksExactlyTheNonEmptySlots) {
+  check_live_children<4>();
+  check_live_children<8>();
+}
+
+Box3f random_box(Rng& rng) {
+  Vec3f a{rng.uniform(-1, 0), rng.uniform(-1, 0), rng.uniform(-1, 0)};
+  Vec3f e{rng.uniform(0, 2), rng.uniform(0, 2), rng.uniform(0, 2)};
+  if (rng.below(8) == 0) e.y = 0;  // flat boxes
+  return {a, a + e};
+}
+
+Ray random_ray(Rng& rng) {
+  Ray r;
+  r.org = {rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)};
+  // Aimed near the origin, where the boxes are.
+  r.dir = Vec3f{rng.uniform(-0.5f, 0.5f), rng.uniform(-0.5f, 0.5f), rng.uniform(-0.5f, 0.5f)} - r.org;
+  for (int a = 0; a < 3; ++a)
+    if (rng.below(6) == 0) r.dir[a] = 0;  // in a slab's plane
+  if (r.dir.x == 0 && r.dir.y == 0 && r.dir.z == 0) r.dir.x = 1;
+  r.tfar = rng.below(3) == 0 ? std::numeric_limits<float>::infinity() : rng.uniform(0, 6);
+  return r;
+}
+
+template <int W>
+void expect_same(const ChildHits<W>& simd, const ChildHits<W>& scalar, int trial) {
+  ASSERT_EQ(simd.mask, scalar.mask) << "trial " << trial;
+  for (int m = simd.mask; m; m &= m - 1) {
+    const int i = __builtin_ctz(m);
+    EXPECT_EQ(std::memcmp(&simd.entry[i], &scalar.entry[i], sizeof(float)), 0) << "trial " << trial << " child " << i;
+  }
+}
+
+template <int W>
+void check_node_tests() {
+  Rng rng(7, W);
+  int entered = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int live = 1 + int(rng.below(W));
+    AABBNode<W> aabb{};
+    QuantNode<W> quant{};
+    OBBNode<W> obb{};
+    const Box3f frame = random_box(rng);
+    for (int i = 0; i < W; ++i) {
+      const NodeRef ref = i < live ? kUsed[(trial + i) % 5] : NodeRef{};
+      aabb.child[i] = quant.child[i] = obb.child[i] = ref;
+      const Box3f b = random_box(rng);
+      aabb.set_box(i, b);
+      // Quantized: any codes in the frame.
+      uint8_t q[6];
+      for (uint8_t& x : q) x = uint8_t(rng.below(256));
+      quant.lower_x[i] = std::min(q[0], q[3]), quant.upper_x[i] = std::max(q[0], q[3]);
+      quant.lower_y[i] = std::min(q[1], q[4]), quant.upper_y[i] = std::max(q[1], q[4]);
+      quant.lower_z[i] = std::min(q[2], q[5]), quant.upper_z[i] = std::max(q[2], q[5]);
+      // Oriented: the box in a random frame.
+      float m[3][4];
+      obb_to_unit_box({Frame::from_z(Vec3f{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0.1f, 1)}), b}, m);
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 4; ++k) obb.m[r][k][i] = m[r][k];
+    }
+    const RayPrecomp r(random_ray(rng));
+    const float tfar = r.ray.tfar;
+    expect_same<W>(intersect_children_simd(aabb, r, tfar), intersect_children_scalar(aabb, r, tfar), trial);
+    Box3f bs[W], bc[W];
+    const ChildHits<W> qs = intersect_children_simd(quant, frame, r, tfar, bs);
+    expect_same<W>(qs, intersect_children_scalar(quant, frame, r, tfar, bc), trial);
+    for (int mm = qs.mask; mm; mm &= mm - 1) {
+      const int i = __builtin_ctz(mm);
+      EXPECT_EQ(std::memcmp(&bs[i], &bc[i], sizeof(Box3f)), 0) << "decoded boxes differ, trial " << trial;
+    }
+    UnitRays<W> us, uc;
+    const ChildHits<W> os = intersect_children_simd(obb, r, tfar, &us);
+    expect_same<W>(os, intersect_children_scalar(obb, r, tfar, &uc), trial);
+    for (int i = 0; i < live; ++i) {
+      const LeafRay a = us.leaf_ray(i), b = uc.leaf_ray(i);
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof(LeafRay)), 0) << "unit rays differ, trial " << trial << " child " << i;
+    }
+    entered += __builtin_popcount(unsigned(os.mask)) + __builtin_popcount(unsigned(qs.mask));
+  }
+  EXPECT_GT(entered, 1000) << "rays must enter boxes often for the comparison to mean something";
+}
+
+TEST(NodeTests, SimdEqualsScalarBitForBit4Wide) { check_node_tests<4>(); }
+TEST(NodeTests, SimdEqualsScalarBitForBit8Wide) { check_node_tests<8>(); }
 #endif
 
 }  // namespace

@@ -71,10 +71,49 @@ struct Case {
   std::string variant, scene;
   std::string leaf = "refs";  ///< option "leaf": the paper's leaves, or boxed leaves (leaf_boxes.h)
   unsigned leaf_size = 4;
+  unsigned width = 4;         ///< option "width": children per inner node
   friend void PrintTo(const Case& c, std::ostream* os) {
-    *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ")";
+    *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ", width " << c.width
+        << ")";
   }
 };
+
+/// The arrays of a finished hierarchy: invariants, memory figures, curve order.
+template <int W>
+void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const std::vector<SegmentRef>& expected,
+                  ObbPlacement obb, bool quantized, const Case& c, float theta) {
+  EXPECT_TRUE(test::holds_invariants(b, expected, obb, quantized, c.leaf_size)) << c.variant << " θ " << theta;
+  // Memory: categories are the arrays' allocations and sum to the total; the
+  // paper's node sizes at width 4, twice the children's bytes at width 8.
+  EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * (W == 4 ? 128 : 256));
+  EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448));
+  EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112));
+  EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
+  // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
+  const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
+  EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * b.leaf_refs.size() + kLeafCodePadding : 0u);
+  EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
+  // The curves in leaf order: a permutation of the model's, first reached in
+  // leaf order.
+  ASSERT_EQ(b.curves->size(), s.curves->size());
+  ASSERT_EQ(b.curve_ids.size(), s.curves->size());
+  std::vector<bool> seen(s.curves->size(), false);
+  for (size_t i = 0; i < b.curve_ids.size(); ++i) {
+    ASSERT_LT(b.curve_ids[i], s.curves->size());
+    EXPECT_FALSE(seen[b.curve_ids[i]]) << "curve " << b.curve_ids[i] << " stored twice";
+    seen[b.curve_ids[i]] = true;
+    EXPECT_EQ((*b.curves)[i].cp[0], (*s.curves)[b.curve_ids[i]].cp[0]);
+    EXPECT_EQ((*b.curves)[i].cp[3], (*s.curves)[b.curve_ids[i]].cp[3]);
+  }
+  uint64_t next = 0;
+  for (SegmentRef ref : b.leaf_refs) {
+    ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
+    if (ref.curve() == next) ++next;
+  }
+  EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
+  EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size());
+  EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size());
+}
 
 class VariantTest : public ::testing::TestWithParam<Case> {};
 
@@ -90,6 +129,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     p.theta = theta;
     p.leaf_size = c.leaf_size;
     p.options["leaf"] = c.leaf;
+    p.options["width"] = c.width;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -136,38 +176,15 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     if (c.variant.find("woop") == 0 || c.variant == "quant-anyobb-bt") obb = ObbPlacement::anywhere;
     if (c.variant == "quant-bt" || c.variant == "quant-b" || c.variant == "inner-obb-bt") obb = ObbPlacement::inner_only;
     bool quantized = c.variant.find("quant") == 0;
-    EXPECT_TRUE(test::holds_invariants(bv->bvh(), expected, obb, quantized, p.leaf_size)) << c.variant << " θ " << theta;
-    // Memory: categories are the arrays' allocations and sum to the total.
-    const Bvh& b = bv->bvh();
-    EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * 128);
-    EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * 224);
-    EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * 56);
-    EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
-    // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
-    const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
-    EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * b.leaf_refs.size() + kLeafCodePadding : 0u);
-    EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
-    // The curves in leaf order: a permutation of the model's, first reached in
-    // leaf order.
-    ASSERT_EQ(b.curves->size(), s.curves->size());
-    ASSERT_EQ(b.curve_ids.size(), s.curves->size());
-    std::vector<bool> seen(s.curves->size(), false);
-    for (size_t i = 0; i < b.curve_ids.size(); ++i) {
-      ASSERT_LT(b.curve_ids[i], s.curves->size());
-      EXPECT_FALSE(seen[b.curve_ids[i]]) << "curve " << b.curve_ids[i] << " stored twice";
-      seen[b.curve_ids[i]] = true;
-      EXPECT_EQ((*b.curves)[i].cp[0], (*s.curves)[b.curve_ids[i]].cp[0]);
-      EXPECT_EQ((*b.curves)[i].cp[3], (*s.curves)[b.curve_ids[i]].cp[3]);
-    }
-    uint64_t next = 0;
-    for (SegmentRef ref : b.leaf_refs) {
-      ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
-      if (ref.curve() == next) ++next;
+    ASSERT_EQ(bv->width(), c.width);
+    if (c.width == 8) {
+      EXPECT_TRUE(bv->bvh().aabb_nodes.empty() && bv->bvh().leaf_refs.empty()) << "the 4-wide arrays stay empty";
+      check_arrays(bv->bvh8(), r, s, expected, obb, quantized, c, theta);
+    } else {
+      EXPECT_TRUE(bv->bvh8().aabb_nodes.empty() && bv->bvh8().leaf_refs.empty()) << "the 8-wide arrays stay empty";
+      check_arrays(bv->bvh(), r, s, expected, obb, quantized, c, theta);
     }
     EXPECT_EQ(r.memory.total(), r.memory.aabb + r.memory.obb + r.memory.quant + r.memory.leaf + r.memory.curves);
-    EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
-    EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size());
-    EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size());
     if (obb == ObbPlacement::never) {
       EXPECT_EQ(*r.obb_nodes, 0u);
     }
@@ -180,17 +197,18 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
 
 /// Every registered variant whose `exact` flag is as given, on every scene.
 std::vector<Case> cases(bool exact, std::initializer_list<const char*> scenes, const char* leaf = "refs",
-                        unsigned leaf_size = 4) {
+                        unsigned leaf_size = 4, unsigned width = 4) {
   std::vector<Case> out;
   for (const char* s : scenes)
     for (const VariantInfo& v : variant_registry())
-      if (v.exact == exact) out.push_back({v.name, s, leaf, leaf_size});
+      if (v.exact == exact) out.push_back({v.name, s, leaf, leaf_size, width});
   return out;
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   std::string n = i.param.variant + "_" + i.param.scene;
   if (i.param.leaf != "refs") n += "_" + i.param.leaf + std::to_string(i.param.leaf_size);
+  if (i.param.width != 4) n += "_w" + std::to_string(i.param.width);
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 }
@@ -203,6 +221,11 @@ INSTANTIATE_TEST_SUITE_P(BoxedLeaves1, VariantTest, ::testing::ValuesIn(cases(tr
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy"}, "obbs", 16)), case_name);
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves3, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "obbs", 3)), case_name);
+// 8-wide nodes (option width), with each kind of leaf.
+INSTANTIATE_TEST_SUITE_P(Wide, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy", "curly", "fur"}, "refs", 4, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideLeaf1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "refs", 1, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideBoxedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "fur"}, "boxes", 8, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideOrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
