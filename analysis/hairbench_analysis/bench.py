@@ -4,9 +4,9 @@
    mem_total no larger than embree's (the best θ among those that satisfy the memory bound).
 2. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind.
    In 1 and 2 every row of the variant counts, whatever its label: a run may hold it at several
-   leaf sizes (variants[].leaf_size) and with boxed leaves (option leaf = boxes or obbs, our
-   extensions of the paper's layout), and the best configuration is named with its leaf size and
-   leaf layout.
+   leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
+   nodes (option width = 8), our extensions of the paper's layout, and the best configuration is
+   named with its leaf size, leaf layout and width.
 3. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
    primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
    same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
@@ -39,14 +39,17 @@ def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str, by: str = "
 
 
 def _name(row: pd.Series) -> str:
-    """The row's label, with its leaf size when it is not the plain variant, and "boxed leaves"
-    when its leaves carry per-segment boxes (option leaf = boxes, our extension)."""
+    """The row's label, with its leaf size when it is not the plain variant, "boxed leaves" when
+    its leaves carry per-segment boxes (option leaf = boxes or obbs) and "8-wide" for 8-wide
+    nodes (option width = 8): our extensions of the paper's layout."""
     options = str(row.get("options", "")).replace(" ", "")
     leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes"}
-    boxed = next((name for key, name in leaf.items() if key in options), "")
-    if row["variant"] == row["base_variant"] and not boxed:
+    extension = next((name for key, name in leaf.items() if key in options), "")
+    if '"width":8' in options:
+        extension += ", 8-wide"
+    if row["variant"] == row["base_variant"] and not extension:
         return row["variant"]
-    return f"{row['variant']} (leaf size {int(row['leaf_size'])}{boxed})"
+    return f"{row['variant']} (leaf size {int(row['leaf_size'])}{extension})"
 
 
 def _verdict(ok: bool | None) -> str:

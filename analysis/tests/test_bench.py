@@ -67,4 +67,10 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
     extra["seconds"] /= 2
     pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
     assert "woop-b-obbs16 (leaf size 16, oriented leaf boxes)" in bench.report(load(run))
+    extra["variant"] = "woop-b-w8"
+    extra["options"] = '{"kernel":"simd","leaf":"obbs","width":8}'
+    extra["mrps"] *= 2
+    extra["seconds"] /= 2
+    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+    assert "woop-b-w8 (leaf size 16, oriented leaf boxes, 8-wide)" in bench.report(load(run))
 
