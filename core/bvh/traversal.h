@@ -123,14 +123,9 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     __builtin_prefetch(p);
     __builtin_prefetch(p + 64);
     __builtin_prefetch(p + 128);
-    if constexpr (W == 8) {  // an 8-wide AABB node spans 4 lines, an OBB node 7
-      __builtin_prefetch(p + 192);
-      if (t == unsigned(NodeType::obb)) {
-        __builtin_prefetch(p + 256);
-        __builtin_prefetch(p + 320);
-        __builtin_prefetch(p + 384);
-      }
-    }
+    // An 8-wide AABB node spans 4 lines; the rest of an 8-wide OBB node's 7
+    // come on demand (asking for them too measured no gain).
+    if constexpr (W == 8) __builtin_prefetch(p + 192);
   };
   auto needs_frame = [](NodeRef c) {
     return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);

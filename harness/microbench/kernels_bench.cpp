@@ -1,7 +1,7 @@
 // Google Benchmark microbenchmarks of the kernels and the builder, scalar
-// reference against SIMD: each node test, the piece test, one full traversal
-// per variant on a mid-size model (also with boxed and oriented leaf boxes)
-// and each build; the boxed-leaf tests. Built by the bench preset
+// reference against SIMD: each node test at both widths, the piece test, one
+// full traversal per variant on a mid-size model (also with boxed and
+// oriented leaf boxes, and 8-wide) and each build; the boxed-leaf tests. Built by the bench preset
 // (HAIRBENCH_MICROBENCH); scripts/microbench runs it into results/bench/.
 #include <benchmark/benchmark.h>
 
@@ -19,12 +19,13 @@
 namespace hb {
 namespace {
 
-/// Rays from a unit cube's surroundings through it, and boxes inside it.
+/// Rays from a unit cube's surroundings through it, and W boxes inside it.
+template <int W>
 struct NodeScene {
   std::vector<RayPrecomp> rays;
-  AABBNode4 aabb{};
-  OBBNode4 obb{};
-  QuantNode4 quant{};
+  AABBNode<W> aabb{};
+  OBBNode<W> obb{};
+  QuantNode<W> quant{};
   Box3f frame{{0, 0, 0}, {1, 1, 1}};
   NodeScene() {
     Rng rng(7, 1);
@@ -33,25 +34,26 @@ struct NodeScene {
       Vec3f target{rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)};
       rays.emplace_back(Ray{o, target - o});
     }
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < W; ++c) {
       Vec3f lo{rng.uniform(0, 0.5f), rng.uniform(0, 0.5f), rng.uniform(0, 0.5f)};
       aabb.set_box(c, {lo, lo + Vec3f{0.4f, 0.4f, 0.4f}});
       aabb.child[c] = obb.child[c] = quant.child[c] = NodeRef::leaf(uint64_t(c) * 4, 4);
       for (int k = 0; k < 3; ++k)
         for (int col = 0; col < 4; ++col) obb.m[k][col][c] = (k == col ? 2.0f : 0.1f * float(col)) + 0.01f * float(c);
-      quant.lower_x[c] = quant.lower_y[c] = quant.lower_z[c] = uint8_t(20 * c);
-      quant.upper_x[c] = quant.upper_y[c] = quant.upper_z[c] = uint8_t(120 + 30 * c);
+      quant.lower_x[c] = quant.lower_y[c] = quant.lower_z[c] = uint8_t(20 * c * 4 / W);
+      quant.upper_x[c] = quant.upper_y[c] = quant.upper_z[c] = uint8_t(120 + 30 * c * 4 / W);
     }
   }
 };
-const NodeScene& node_scene() {
-  static const NodeScene s;
+template <int W>
+const NodeScene<W>& node_scene() {
+  static const NodeScene<W> s;
   return s;
 }
 
-template <bool Simd, class F>
+template <int W, class F>
 void run_node(benchmark::State& state, F test) {
-  const NodeScene& s = node_scene();
+  const NodeScene<W>& s = node_scene<W>();
   size_t i = 0;
   for (auto _ : state) {
     const auto h = test(s, s.rays[i++ & 1023]);
@@ -60,32 +62,38 @@ void run_node(benchmark::State& state, F test) {
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
 
-template <bool Simd>
-void BM_AabbNode4(benchmark::State& state) {
-  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
+template <int W, bool Simd>
+void BM_AabbNode(benchmark::State& state) {
+  run_node<W>(state, [](const NodeScene<W>& s, const RayPrecomp& r) {
     return Simd ? intersect_children_simd(s.aabb, r, 1e30f) : intersect_children_scalar(s.aabb, r, 1e30f);
   });
 }
-template <bool Simd>
-void BM_ObbNode4(benchmark::State& state) {
-  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
+template <int W, bool Simd>
+void BM_ObbNode(benchmark::State& state) {
+  run_node<W>(state, [](const NodeScene<W>& s, const RayPrecomp& r) {
     return Simd ? intersect_children_simd(s.obb, r, 1e30f) : intersect_children_scalar(s.obb, r, 1e30f);
   });
 }
-template <bool Simd>
-void BM_QuantNode4(benchmark::State& state) {
-  run_node<Simd>(state, [](const NodeScene& s, const RayPrecomp& r) {
-    Box3f boxes[4];
+template <int W, bool Simd>
+void BM_QuantNode(benchmark::State& state) {
+  run_node<W>(state, [](const NodeScene<W>& s, const RayPrecomp& r) {
+    Box3f boxes[W];
     return Simd ? intersect_children_simd(s.quant, s.frame, r, 1e30f, boxes)
                 : intersect_children_scalar(s.quant, s.frame, r, 1e30f, boxes);
   });
 }
-BENCHMARK(BM_AabbNode4<false>)->Name("node/aabb4/scalar");
-BENCHMARK(BM_AabbNode4<true>)->Name("node/aabb4/simd");
-BENCHMARK(BM_ObbNode4<false>)->Name("node/obb4/scalar");
-BENCHMARK(BM_ObbNode4<true>)->Name("node/obb4/simd");
-BENCHMARK(BM_QuantNode4<false>)->Name("node/quant4/scalar");
-BENCHMARK(BM_QuantNode4<true>)->Name("node/quant4/simd");
+BENCHMARK(BM_AabbNode<4, false>)->Name("node/aabb4/scalar");
+BENCHMARK(BM_AabbNode<4, true>)->Name("node/aabb4/simd");
+BENCHMARK(BM_ObbNode<4, false>)->Name("node/obb4/scalar");
+BENCHMARK(BM_ObbNode<4, true>)->Name("node/obb4/simd");
+BENCHMARK(BM_QuantNode<4, false>)->Name("node/quant4/scalar");
+BENCHMARK(BM_QuantNode<4, true>)->Name("node/quant4/simd");
+BENCHMARK(BM_AabbNode<8, false>)->Name("node/aabb8/scalar");
+BENCHMARK(BM_AabbNode<8, true>)->Name("node/aabb8/simd");
+BENCHMARK(BM_ObbNode<8, false>)->Name("node/obb8/scalar");
+BENCHMARK(BM_ObbNode<8, true>)->Name("node/obb8/simd");
+BENCHMARK(BM_QuantNode<8, false>)->Name("node/quant8/scalar");
+BENCHMARK(BM_QuantNode<8, true>)->Name("node/quant8/simd");
 
 /// A leaf test `test(ray) -> mask` of n segments against rays through the grid.
 template <class F>
@@ -180,19 +188,22 @@ const ModelScene& model_scene() {
   return s;
 }
 
-/// `leaf`: the leaf layout option ("refs", the paper's; or "boxes" / "obbs" at leaf size 16).
-VariantParams params(const std::string& variant, const std::string& kernel, const std::string& leaf = "refs") {
+/// `leaf`: the leaf layout option ("refs", the paper's; or "boxes" / "obbs" at leaf size 16);
+/// `width`: children per inner node.
+VariantParams params(const std::string& variant, const std::string& kernel, const std::string& leaf = "refs",
+                     unsigned width = 4) {
   VariantParams p;
   if (find_variant(variant).uses_theta) p.theta = 0.025f;
   if (!kernel.empty()) p.options["kernel"] = kernel;
   if (leaf != "refs") p.options["leaf"] = leaf, p.leaf_size = 16;
+  if (width != 4) p.options["width"] = width;
   return p;
 }
 
-void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, std::string leaf) {
+void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, std::string leaf, unsigned width) {
   const ModelScene& s = model_scene();
   std::unique_ptr<Variant> v = find_variant(variant).make();
-  v->build(s.curves, params(variant, kernel, leaf));
+  v->build(s.curves, params(variant, kernel, leaf, width));
   std::vector<Hit> hits(s.rays.size());
   for (auto _ : state) v->trace(s.rays, hits);
   state.SetItemsProcessed(int64_t(state.iterations() * s.rays.size()));
@@ -213,16 +224,21 @@ void BM_Build(benchmark::State& state, std::string variant) {
 int register_model_benchmarks() {
   for (const char* v : {"aabb-b", "woop-b", "aabb-bt", "woop-bt", "quant-bt", "embree"}) {
     bool ours = std::string(v) != "embree";
-    benchmark::RegisterBenchmark((std::string("trace/") + v + (ours ? "/simd" : "")).c_str(), BM_Trace, v, "", "refs")
-        ->Unit(benchmark::kMillisecond)->UseRealTime();
-    if (ours) {
-      benchmark::RegisterBenchmark((std::string("trace/") + v + "/scalar").c_str(), BM_Trace, v, "scalar", "refs")
+    if (!ours) {
+      benchmark::RegisterBenchmark((std::string("trace/") + v).c_str(), BM_Trace, v, "", "refs", 4u)
           ->Unit(benchmark::kMillisecond)->UseRealTime();
-      // Leaves of up to 16 segments with boxed and with oriented leaf boxes (option leaf).
+    } else {
+      for (const char* kernel : {"simd", "scalar"})
+        benchmark::RegisterBenchmark((std::string("trace/") + v + "/" + kernel).c_str(), BM_Trace, v, kernel, "refs", 4u)
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
+      // Leaves of up to 16 segments with boxed and with oriented leaf boxes
+      // (option leaf), and the latter also 8-wide (option width).
       for (const char* leaf : {"boxes", "obbs"})
         benchmark::RegisterBenchmark((std::string("trace/") + v + "-" + leaf + "16/simd").c_str(), BM_Trace, v, "",
-                                     leaf)
+                                     leaf, 4u)
             ->Unit(benchmark::kMillisecond)->UseRealTime();
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "-w8-obbs16/simd").c_str(), BM_Trace, v, "", "obbs", 8u)
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
     }
     benchmark::RegisterBenchmark((std::string("build/") + v).c_str(), BM_Build, v)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
