@@ -153,7 +153,10 @@ def report(res: Results) -> str:
          target3(res.runs, res.models)),
         (f"4. thread scaling ≥ {SCALING}x", target4(res.runs)),
     ]
-    lines = [f"# Performance targets (issue #7) on {res.dir}", ""]
+    rounds = res.meta.get("rounds")
+    where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \
+            f"repetitions)" if isinstance(rounds, list) else str(res.dir)
+    lines = [f"# Performance targets (issue #7) on {where}", ""]
     for title, checks in sections:
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)

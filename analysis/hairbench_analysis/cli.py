@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from . import bench, build_time, claims, fig1, fig4, fig5, fig6, table1
-from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load, skipped
+from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load_rounds, skipped
 
 COMMANDS = {
     "all": "everything below (and fig1 if RESULTS_DIR/renders/*.png exist) into --out DIR",
@@ -29,7 +29,12 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help in COMMANDS.items():
         s = sub.add_parser(name, help=help, description=help)
-        s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR")
+        if name == "bench":
+            s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR", nargs="+",
+                           help="a sweep's results, or several rounds of one config (scripts/bench): "
+                                "each row's medians are then over the repetitions of all rounds")
+        else:
+            s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR")
         if name == "table1":
             s.add_argument("--out", type=Path, metavar="FILE.csv", help="the CSV; .md and .tex are written "
                            "beside it (default RESULTS_DIR/figures/table1.csv)")
@@ -70,15 +75,16 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
-        res = load(args.results_dir)
+        dirs = args.results_dir if isinstance(args.results_dir, list) else [args.results_dir]
+        res = load_rounds(dirs)
     except ResultsError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     if args.command == "table1":
-        out = args.results_dir / FIGURES_DIR
+        out = res.dir / FIGURES_DIR
         table_csv = args.out or out / "table1.csv"
     else:
-        out = args.out or args.results_dir / FIGURES_DIR
+        out = args.out or res.dir / FIGURES_DIR
         table_csv = out / "table1.csv"
     todo = steps(args, res, out, table_csv)
     if args.command == "all":

@@ -7,6 +7,7 @@ row per build, one row per θ of a sweep.
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -97,6 +98,37 @@ def load(results_dir: str | Path) -> Results:
             bad = reps.loc[pd.to_numeric(reps[c], errors="coerce").isna() & reps[c].notna(), c]
             raise ResultsError(f"{csv}: column {c} holds a non-number, e.g. {bad.iloc[0]!r}")
     return Results(results_dir, reps, _median_over_reps(reps), _read_meta(results_dir / META_JSON))
+
+
+def load_rounds(results_dirs: list[str | Path]) -> Results:
+    """Several runs of one sweep config (rounds, e.g. scripts/bench) as one: every round's
+    repetitions of a row count as repetitions of it, so a row's medians are over all rounds,
+    and a slow spell of a shared machine during one round moves them little. The rounds must
+    hold the same rows."""
+    if len(results_dirs) == 1:
+        return load(results_dirs[0])
+    loaded = [load(d) for d in results_dirs]
+    keys = [set(map(tuple, r.runs[RUN_KEYS].astype(str).values)) for r in loaded]
+    for r, k in zip(loaded[1:], keys[1:]):
+        if k != keys[0]:
+            raise ResultsError(f"{r.dir}: not the rows of {loaded[0].dir} (rounds must run one config)")
+    reps = []
+    for i, r in enumerate(loaded):
+        x = r.reps.copy()
+        x["round"] = i + 1
+        reps.append(x)
+    reps = pd.concat(reps, ignore_index=True)
+    # Repetitions numbered across rounds, so none repeats a (row, rep) pair.
+    reps["rep"] = reps.groupby(RUN_KEYS, dropna=False, sort=False).cumcount()
+    runs = _median_over_reps(reps.drop(columns=["round"]))
+    runs["rounds"] = len(loaded)
+    meta = dict(loaded[0].meta)
+    meta["rounds"] = [str(r.dir) for r in loaded]
+    try:
+        parent = Path(os.path.commonpath([str(d) for d in results_dirs]))
+    except ValueError:  # relative and absolute mixed
+        parent = Path(os.path.commonpath([str(Path(d).resolve()) for d in results_dirs]))
+    return Results(parent, reps, runs, meta)
 
 
 def _median_over_reps(reps: pd.DataFrame) -> pd.DataFrame:

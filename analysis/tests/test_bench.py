@@ -74,3 +74,35 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
     pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
     assert "woop-b-w8 (leaf size 16, oriented leaf boxes, 8-wide)" in bench.report(load(run))
 
+
+
+def test_rounds_pool_their_repetitions(tmp_path):
+    # Three rounds of one config: in round 2 embree ran slow (half speed) and in round 3 woop-b
+    # did. Pooled, each row's median is over all 3 × reps repetitions, so neither spell decides.
+    import pandas as pd
+    from hairbench_analysis import cli
+    from hairbench_analysis.results import ResultsError, load_rounds
+    dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2, 3)]
+    for d, slow in ((dirs[1], "embree"), (dirs[2], "woop-b")):
+        rows = pd.read_csv(d / "results.csv")
+        rows.loc[rows["variant"] == slow, "mrps"] /= 2
+        rows.to_csv(d / "results.csv", index=False)
+    res = load_rounds(dirs)
+    assert len(res.reps) == 3 * len(load(dirs[0]).reps)
+    assert (res.runs["reps"] == 3 * load(dirs[0]).runs["reps"]).all()
+    text = bench.report(res)
+    # The ratio of the undisturbed rounds (each median a little lower: 3 of 9 values halved).
+    assert "curly-t coherent: woop-b 8.10 vs embree 10.80 MRPS: 0.75x" in text, text
+    assert "3 rounds" in text
+    assert "curly-t coherent: woop-b 9.00 vs embree 6.00 MRPS: 1.50x" in bench.report(load(dirs[1]))  # one round alone
+    assert cli.main(["bench", *map(str, dirs), "--out", str(tmp_path / "out")]) == 0
+    assert "3 rounds" in (tmp_path / "out" / "bench.md").read_text()
+    # Rounds of different configs are refused.
+    rows = pd.read_csv(dirs[2] / "results.csv")
+    rows[rows["variant"] != "woop-b"].to_csv(dirs[2] / "results.csv", index=False)
+    try:
+        load_rounds(dirs)
+    except ResultsError as e:
+        assert "rounds must run one config" in str(e)
+    else:
+        raise AssertionError("rounds with different rows were pooled")
