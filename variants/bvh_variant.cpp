@@ -122,14 +122,17 @@ namespace hb {
 std::vector<VariantOption> bvh_variant_options() {
   return {{"kernel", "string", "\"simd\"",
            "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
-           "Both give the same hits bit for bit"},
+           "Both give the same hits bit for bit",
+           {"\"simd\"", "\"scalar\""}},
           {"leaf", "string", "\"refs\"",
            "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
            "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
-           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)"},
+           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
+           {"\"refs\"", "\"boxes\"", "\"obbs\""}},
           {"width", "integer", "4",
            "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
-           "as Embree's BVH8 on AVX2 (256, 448 and 112 B), with 8-wide AVX node tests"}};
+           "as Embree's BVH8 on AVX2 (256, 448 and 112 B), with 8-wide AVX node tests",
+           {"4", "8"}}};
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

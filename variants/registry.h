@@ -18,6 +18,9 @@ struct VariantOption {
   std::string type;          ///< "string", "bool" or "integer"
   std::string default_json;  ///< the default as JSON text, e.g. "\"default\"" or "false"
   std::string doc;
+  /// The values it may take, as JSON text (e.g. "4", "\"refs\""); empty: any of its type.
+  /// A sweep config with another value fails as it is read, not at the build.
+  std::vector<std::string> choices = {};
 };
 
 struct VariantInfo {

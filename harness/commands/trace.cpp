@@ -1,7 +1,10 @@
 // hairbench trace: build one variant, trace a ray file, write hits and stats.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <tbb/info.h>
 
@@ -96,6 +99,20 @@ void add_variants(CLI::App& app) {
                 << ": " << v.description << (v.uses_theta ? " [per θ]" : "") << "\n";
     std::cout << kBruteForce << std::string(18 - std::string(kBruteForce).size(), ' ')
               << "every curve for every ray: the ground truth (trace only)\n";
+    // Their options (keys of a sweep config's variant entry), once per set of
+    // variants that share them.
+    std::cout << "\noptions (keys beside \"name\" in a sweep config's variants[]; `hairbench sweep --keys` "
+                 "explains each):\n";
+    std::vector<std::pair<std::string, std::string>> groups;  // option list, variant names
+    for (const VariantInfo& v : variant_registry()) {
+      std::string list;
+      for (const VariantOption& o : v.options) list += (list.empty() ? "" : ", ") + o.key + " (default " + o.default_json + ")";
+      if (list.empty()) continue;
+      auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == list; });
+      if (g == groups.end()) groups.emplace_back(list, v.name);
+      else g->second += ", " + v.name;
+    }
+    for (const auto& [list, names] : groups) std::cout << "  " << names << ": " << list << "\n";
   });
 }
 
