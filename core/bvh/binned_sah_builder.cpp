@@ -30,11 +30,6 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr unsigned kMaxBins = 32;
-/// Node depth after which splits stop searching and halve (see partition).
-/// Halving 2^32 primitives takes at most 16 more levels, so no path is longer
-/// than 64 nodes and the traversal stack (traversal_stack_size(W) ≥
-/// (W − 1) · 64 + 1) always suffices.
-constexpr unsigned kMaxSahDepth = 48;
 
 /// A binary split of prims[begin, end) found by one of the candidates.
 struct Split {
@@ -311,19 +306,24 @@ class Builder {
   }
 
   /// Up to W children by repeated binary splits of the largest child.
-  /// Past kMaxSahDepth the splits halve by index, which bounds the depth (and
-  /// so the traversal stack) whatever the input.
+  /// Past max_sah_depth the splits halve by index, always the child of most
+  /// primitives, so every child holds at most ⌈n / W⌉ … of the node's n and
+  /// the depth (and so the traversal stack) stays bounded whatever the input.
+  /// (Halving the largest-area child instead could leave one child with n / 2
+  /// at every level: 32 more levels, beyond the 8-wide stack.)
   std::vector<Range> partition(const Range& r, bool oriented, unsigned depth) {
+    const bool halving = depth >= cfg_.max_sah_depth;
     std::vector<Range> ranges{r};
     while (ranges.size() < cfg_.width) {
       int pick = -1;
       for (int i = 0; i < int(ranges.size()); ++i)
         if (ranges[i].size() > cfg_.leaf_size &&
-            (pick < 0 || ranges[i].aabb.half_area() > ranges[pick].aabb.half_area()))
+            (pick < 0 || (halving ? ranges[i].size() > ranges[pick].size()
+                                  : ranges[i].aabb.half_area() > ranges[pick].aabb.half_area())))
           pick = i;
       if (pick < 0) break;
       Range chosen = ranges[pick];
-      auto [left, right] = apply(chosen, depth < kMaxSahDepth ? find_split(chosen, oriented) : Split{});
+      auto [left, right] = apply(chosen, halving ? Split{} : find_split(chosen, oriented));
       ranges[pick] = left;
       ranges.insert(ranges.begin() + pick + 1, right);
     }
@@ -405,6 +405,7 @@ BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const std::vector<Curv
   BuilderConfig cfg = config;
   cfg.leaf_size = std::clamp(cfg.leaf_size, 1u, 16u);
   cfg.width = std::clamp(cfg.width, 2u, unsigned(kMaxWidth));
+  cfg.max_sah_depth = std::min(cfg.max_sah_depth, kMaxSahDepth);
   return Builder(prims, curves, cfg).run();
 }
 

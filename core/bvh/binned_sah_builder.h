@@ -19,11 +19,19 @@
 
 namespace hb {
 
+/// Depth after which the SAH stops: halving 2^32 primitives into W children
+/// takes at most 16 more levels (W ≥ 4), so no path is longer than 64 nodes and
+/// the traversal stack (traversal_stack_size(W) ≥ (W − 1) · 64 + 1) suffices.
+inline constexpr unsigned kMaxSahDepth = 48;
+
 struct BuilderConfig {
   /// Most primitives in one leaf (1 … 16). A set this small always becomes a leaf.
   unsigned leaf_size = 4;
   /// Children per inner node: 4 (the paper's) or 8.
   unsigned width = 4;
+  /// Node depth after which splits stop searching and halve by index, the
+  /// child of most primitives first (at most kMaxSahDepth; tests lower it).
+  unsigned max_sah_depth = kMaxSahDepth;
   /// SAH bins per axis.
   unsigned bins = 16;
   /// Which candidates to search and where OBBs may stand.

@@ -90,7 +90,7 @@ struct Found {
 }  // namespace detail
 
 /// Entries a traversal stack of W-wide nodes may need: W − 1 per level on a
-/// path of at most 64 nodes (binned_sah_builder.cpp bounds the depth), plus one.
+/// path of at most 64 nodes (kMaxSahDepth, binned_sah_builder.h, bounds it), plus one.
 inline constexpr int traversal_stack_size(int W) { return W == 4 ? 256 : 512; }
 static_assert(traversal_stack_size(4) >= 3 * 64 + 1 && traversal_stack_size(8) >= 7 * 64 + 1);
 
