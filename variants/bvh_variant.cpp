@@ -20,21 +20,15 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
     throw Error("--leaf-size " + std::to_string(params.leaf_size) + " is outside 1 … 16");
   report_ = {};
   const VariantInfo& info = find_variant(name_);
+  // option_value refuses values outside each option's declared choices.
   std::string kernel = option_value(info, params.options, "kernel").get<std::string>();
-  if (kernel != "simd" && kernel != "scalar")
-    throw Error(name_ + ": option kernel is '" + kernel + "'; known: simd, scalar");
   simd_ = kernel == "simd";
   report_.extra["kernel"] = simd_ && kSimdPieces ? "simd" : "scalar";
   std::string leaf = option_value(info, params.options, "leaf").get<std::string>();
-  if (leaf != "refs" && leaf != "boxes" && leaf != "obbs")
-    throw Error(name_ + ": option leaf is '" + leaf + "'; known: refs, boxes, obbs");
   LayoutConfig layout = comp_.layout;
   layout.leaf = leaf == "boxes" ? LeafLayout::boxes : (leaf == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
   report_.extra["leaf"] = leaf;
-  const nlohmann::json width = option_value(info, params.options, "width");
-  if (!width.is_number_integer() || (width.get<int>() != 4 && width.get<int>() != 8))
-    throw Error(name_ + ": option width is " + width.dump() + "; known: 4 (the paper's), 8");
-  width_ = width.get<unsigned>();
+  width_ = option_value(info, params.options, "width").get<unsigned>();
   report_.extra["width"] = width_;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;

@@ -1,5 +1,7 @@
 #include "variants/registry.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace hb {
@@ -33,10 +35,24 @@ const VariantInfo& find_variant(const std::string& name) {
   throw Error("unknown variant '" + name + "'; known variants: " + known);
 }
 
+std::string VariantOption::refusal(const nlohmann::json& value) const {
+  const bool typed = type == "bool" ? value.is_boolean() : (type == "integer" ? value.is_number_integer() : value.is_string());
+  if (!typed) return "expected " + type + ", got " + value.dump();
+  if (choices.empty() ||
+      std::any_of(choices.begin(), choices.end(), [&](const std::string& c) { return nlohmann::json::parse(c) == value; }))
+    return "";
+  std::string known;
+  for (const std::string& c : choices) known += (known.empty() ? "" : ", ") + c;
+  return "must be one of " + known + ", got " + value.dump();
+}
+
 nlohmann::json option_value(const VariantInfo& info, const nlohmann::json& options, const std::string& key) {
-  if (options.contains(key)) return options.at(key);
-  for (const VariantOption& o : info.options)
-    if (o.key == key) return nlohmann::json::parse(o.default_json);
+  for (const VariantOption& o : info.options) {
+    if (o.key != key) continue;
+    nlohmann::json value = options.contains(key) ? options.at(key) : nlohmann::json::parse(o.default_json);
+    if (std::string why = o.refusal(value); !why.empty()) throw Error(info.name + ": option " + key + ": " + why);
+    return value;
+  }
   throw Error("variant " + info.name + " has no option '" + key + "'");
 }
 

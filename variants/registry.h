@@ -21,6 +21,9 @@ struct VariantOption {
   /// The values it may take, as JSON text (e.g. "4", "\"refs\""); empty: any of its type.
   /// A sweep config with another value fails as it is read, not at the build.
   std::vector<std::string> choices = {};
+  /// Why `value` is not one this option takes ("expected integer, got …",
+  /// "must be one of 4, 8, got 6"), or empty if it is.
+  std::string refusal(const nlohmann::json& value) const;
 };
 
 struct VariantInfo {
@@ -36,7 +39,8 @@ struct VariantInfo {
 };
 
 /// The value of option `key` in `options`, or its declared default; an
-/// hb::Error if the variant declares no such key.
+/// hb::Error if the variant declares no such key or the value is one the
+/// option refuses (VariantOption::refusal).
 nlohmann::json option_value(const VariantInfo& info, const nlohmann::json& options, const std::string& key);
 
 /// All variants, in the order `hairbench variants` lists them.

@@ -53,27 +53,23 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
     run = synthetic.write(tmp_path / "run")
     rows = pd.read_csv(run / "results.csv")
     extra = rows[rows["variant"] == "woop-b"].copy()
-    extra["variant"] = "woop-b-boxes16"
     extra["leaf_size"] = 16
-    extra["options"] = '{"kernel":"simd","leaf":"boxes"}'
-    extra["mrps"] *= 3
-    extra["seconds"] /= 3
-    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
-    text = bench.report(load(run))
-    assert "woop-b-boxes16 (leaf size 16, boxed leaves)" in text, text
-    extra["variant"] = "woop-b-obbs16"
-    extra["options"] = '{"kernel":"simd","leaf":"obbs"}'
-    extra["mrps"] *= 2
-    extra["seconds"] /= 2
-    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
-    assert "woop-b-obbs16 (leaf size 16, oriented leaf boxes)" in bench.report(load(run))
-    extra["variant"] = "woop-b-w8"
-    extra["options"] = '{"kernel":"simd","leaf":"obbs","width":8}'
-    extra["mrps"] *= 2
-    extra["seconds"] /= 2
-    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
-    assert "woop-b-w8 (leaf size 16, oriented leaf boxes, 8-wide)" in bench.report(load(run))
 
+    def report_with(label: str, options: str, speedup: float) -> str:
+        # woop-b's rows again under `label`, `speedup` times faster than the last ones.
+        extra["variant"] = label
+        extra["options"] = options
+        extra["mrps"] *= speedup
+        extra["seconds"] /= speedup
+        pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+        return bench.report(load(run))
+
+    text = report_with("woop-b-boxes16", '{"kernel":"simd","leaf":"boxes"}', 3)
+    assert "woop-b-boxes16 (leaf size 16, boxed leaves)" in text, text
+    assert "woop-b-obbs16 (leaf size 16, oriented leaf boxes)" in report_with(
+        "woop-b-obbs16", '{"kernel":"simd","leaf":"obbs"}', 2)
+    assert "woop-b-w8 (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
+        "woop-b-w8", '{"kernel":"simd","leaf":"obbs","width":8}', 2)
 
 
 def test_rounds_pool_their_repetitions(tmp_path):

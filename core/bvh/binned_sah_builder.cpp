@@ -307,7 +307,7 @@ class Builder {
 
   /// Up to W children by repeated binary splits of the largest child.
   /// Past max_sah_depth the splits halve by index, always the child of most
-  /// primitives, so every child holds at most ⌈n / W⌉ … of the node's n and
+  /// primitives, so each level divides a node's primitives about W ways and
   /// the depth (and so the traversal stack) stays bounded whatever the input.
   /// (Halving the largest-area child instead could leave one child with n / 2
   /// at every level: 32 more levels, beyond the 8-wide stack.)

@@ -240,14 +240,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
-    bool ok = o.type == "bool" ? value.is_boolean() : (o.type == "integer" ? value.is_number_integer() : value.is_string());
-    if (!ok) s.fail(s.at(o.key), "expected " + o.type + ", got " + value.dump());
-    if (!o.choices.empty() &&
-        std::none_of(o.choices.begin(), o.choices.end(), [&](const std::string& c) { return json::parse(c) == value; })) {
-      std::string known;
-      for (const std::string& c : o.choices) known += (known.empty() ? "" : ", ") + c;
-      s.fail(s.at(o.key), "must be one of " + known + ", got " + value.dump());
-    }
+    if (std::string why = o.refusal(value); !why.empty()) s.fail(s.at(o.key), why);
     v.options[o.key] = value;
     s.as_run[o.key] = value;
   }

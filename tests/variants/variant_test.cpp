@@ -353,6 +353,24 @@ TEST(Variants, UnknownNameListsTheKnownOnes) {
   }
 }
 
+TEST(Variants, BuildRefusesOptionValuesOutsideTheirChoices) {
+  // What a sweep config refuses as it is read, a build refuses too (trace, demo, tests).
+  const std::pair<const char*, nlohmann::json> bad[] = {
+      {"width", 6}, {"width", "8"}, {"leaf", "cubes"}, {"kernel", "fast"}};
+  auto curves = std::make_shared<const std::vector<Curve>>(test::random_hair(50, 3));
+  for (const auto& [key, value] : bad) {
+    VariantParams p;
+    p.options[key] = value;
+    std::unique_ptr<Variant> v = find_variant("woop-b").make();
+    try {
+      v->build(curves, p);
+      ADD_FAILURE() << key << " = " << value.dump() << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("option ") + key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Variants, HybridPoliciesReallyUseOrientedBoxes) {
   VariantParams p;
   p.theta = 0.015f;
