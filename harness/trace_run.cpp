@@ -60,17 +60,25 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
 }
 
 std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
-                                                unsigned repetitions, std::span<const unsigned> threads) {
+                                                unsigned repetitions, std::span<const unsigned> threads,
+                                                PairedSeries* paired) {
   std::vector<TraceResult> out(threads.size());
+  std::vector<Hit> paired_hits(paired ? rays.size() : 0);
+  if (paired) paired->seconds.assign(threads.size(), {});
   for (size_t k = 0; k < threads.size(); ++k) {
     out[k].hits.resize(rays.size());
     with_threads(threads[k], [&] {
       for (unsigned i = 0; i < warmup; ++i) v.trace(rays, out[k].hits);
+      if (paired)
+        for (unsigned i = 0; i < warmup; ++i) paired->variant->trace(rays, paired_hits);
     });
   }
   for (unsigned i = 0; i < repetitions; ++i)
     for (size_t k = 0; k < threads.size(); ++k)
-      with_threads(threads[k], [&] { out[k].seconds.push_back(timed_pass(v, rays, out[k].hits)); });
+      with_threads(threads[k], [&] {
+        out[k].seconds.push_back(timed_pass(v, rays, out[k].hits));
+        if (paired) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
+      });
   for (size_t k = 0; k < threads.size(); ++k)
     with_threads(threads[k], [&] { out[k].counters = v.trace_counted(rays, out[k].hits); });
   return out;

@@ -41,8 +41,19 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
 /// count, then repetition i at every count before repetition i + 1. A slow
 /// spell of a shared machine then falls on all counts alike, so their ratio
 /// (thread scaling) is not skewed by when each count happened to run.
+///
+/// With `paired`, a second variant is timed beside it: its warmup after v's at
+/// each count, and each of v's timed passes followed by one of its own at the
+/// same count, whose seconds go to paired->seconds[count][repetition]. The
+/// ratio of two passes minutes apart carries the machine's drift between
+/// them; of two passes side by side, little of it.
+struct PairedSeries {
+  const Variant* variant = nullptr;
+  std::vector<std::vector<double>> seconds;  ///< per thread count, per repetition
+};
 std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
-                                                unsigned repetitions, std::span<const unsigned> threads);
+                                                unsigned repetitions, std::span<const unsigned> threads,
+                                                PairedSeries* paired = nullptr);
 
 /// Brute force over all curves (timed once).
 TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels);

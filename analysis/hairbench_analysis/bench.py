@@ -13,7 +13,10 @@
 4. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
    model, θ and ray kind): reported as the smallest ratio per variant.
 
-All ratios are between rows of one run, MRPS are medians over repetitions. Writes bench.md.
+All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
+embree beside every variant (config key paired_with: embree), the ratios of 1 and 2 are the
+medians of the pass-by-pass ratios to embree's pass right after, and the best configuration is
+chosen by them. Writes bench.md.
 """
 from __future__ import annotations
 
@@ -52,6 +55,21 @@ def _name(row: pd.Series) -> str:
     return f"{row['variant']} (leaf size {int(row['leaf_size'])}{extension})"
 
 
+def _over_embree(row: pd.Series, e: pd.Series) -> tuple[float, str]:
+    """The row's MRPS over embree's and how it was taken: with embree timed beside it
+    (paired_with), the median of the pass-by-pass ratios, against embree's passes beside it;
+    else the ratio of the two rows' medians."""
+    if row.get("paired_variant") == EMBREE and pd.notna(row.get("paired_ratio")):
+        return row["paired_ratio"], f"embree beside it {row['paired_mrps']:.2f} MRPS"
+    return row["mrps"] / e["mrps"], f"embree {e['mrps']:.2f} MRPS"
+
+
+def _best_over_embree(rows: pd.DataFrame, e: pd.Series) -> tuple[pd.Series, float, str]:
+    ratios = [_over_embree(r, e) for _, r in rows.iterrows()]
+    i = max(range(len(ratios)), key=lambda k: ratios[k][0])
+    return rows.iloc[i], ratios[i][0], ratios[i][1]
+
+
 def _verdict(ok: bool | None) -> str:
     return "CANNOT JUDGE" if ok is None else ("PASS" if ok else "FAIL")
 
@@ -70,11 +88,10 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
             if fits.empty:
                 out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's {e['mem_total'] / 1e6:.2f} MB"))
                 continue
-            best = fits.loc[fits["mrps"].idxmax()]
-            r = best["mrps"] / e["mrps"]
+            best, r, against = _best_over_embree(fits, e)
             out.append((r >= QUANT_OVER_EMBREE,
                         f"{m} {kind}: {_name(best)} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
-                        f"({best['mem_total'] / 1e6:.2f} MB) vs embree {e['mrps']:.2f} MRPS "
+                        f"({best['mem_total'] / 1e6:.2f} MB) vs {against} "
                         f"({e['mem_total'] / 1e6:.2f} MB): {r:.2f}x (target {QUANT_OVER_EMBREE}x)"))
     return out
 
@@ -89,10 +106,9 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
-            w = ws.loc[ws["mrps"].idxmax()]
-            r = w["mrps"] / e["mrps"]
-            out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} vs embree {e['mrps']:.2f} "
-                                              f"MRPS: {r:.2f}x (target {WOOP_OVER_EMBREE}x)"))
+            w, r, against = _best_over_embree(ws, e)
+            out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} MRPS vs {against}: "
+                                              f"{r:.2f}x (target {WOOP_OVER_EMBREE}x)"))
     return out
 
 

@@ -30,13 +30,14 @@ RAY_KINDS = ("coherent", "incoherent")
 # The whole schema, in the order the C++ sweep writes it.
 COLUMNS = (
     "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays",
-    "threads", "rep", "seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
+    "threads", "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
     "build_peak_mem", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
     "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth", "visits_aabb", "visits_quant",
     "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests", "hits", "hit_rate", "agree_rate",
     "agree_exact", "bvh_hash", "levels", "leaf_size", "seed", "options", "host",
 )
-TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "ray_kind", "bvh_hash", "options", "host")
+TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "ray_kind", "paired_variant", "bvh_hash", "options",
+                "host")
 # What the analysis reads; other columns may be absent.
 REQUIRED = (
     "model", "style", "segments", "variant", "theta", "ray_kind", "threads", "rep", "mrps",
@@ -132,6 +133,10 @@ def load_rounds(results_dirs: list[str | Path]) -> Results:
 
 
 def _median_over_reps(reps: pd.DataFrame) -> pd.DataFrame:
+    """Medians per run; with paired passes (paired_with), also `paired_ratio`, the median of the
+    pass-by-pass ratios mrps / paired_mrps, which a drift of the machine between runs leaves alone."""
+    if "paired_mrps" in reps.columns:
+        reps = reps.assign(paired_ratio=reps["mrps"] / reps["paired_mrps"])
     values = [c for c in reps.columns if c not in RUN_KEYS and c != "rep"]
     agg = {c: "median" if pd.api.types.is_numeric_dtype(reps[c]) else "first" for c in values}
     runs = reps.groupby(RUN_KEYS, dropna=False, sort=False).agg(agg)

@@ -14,7 +14,7 @@ def test_targets_on_known_ratios(tmp_path):
     # quant-bt within embree's 90 MB: θ 0.08 (58 MB) and 0.06 (78 MB); the best is 0.06 at 21 − 6 = 15 MRPS.
     assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS (90.00 MB): 1.25x" in text
     assert "## FAIL: 1." in text
-    assert "woop-b 9.00 vs embree 12.00 MRPS: 0.75x" in text and "## FAIL: 2." in text
+    assert "woop-b 9.00 MRPS vs embree 12.00 MRPS: 0.75x" in text and "## FAIL: 2." in text
     assert "## PASS: 4." in text and "smallest 2.00x" in text  # one thread is half of two
     assert "no build_peak_mem in the run" in text
 
@@ -42,7 +42,7 @@ def test_the_best_leaf_size_of_a_variant_counts(tmp_path):
     text = bench.report(load(run))
     # θ 0.08 at leaf size 1 is 58 x 1.2 = 69.6 MB, within embree's 90 MB; 0.06 is 93.6 MB, not.
     assert "curly-t coherent: quant-bt-1 (leaf size 1) θ=0.08" in text, text
-    assert "woop-b-1 (leaf size 1) 18.00 vs embree 12.00 MRPS: 1.50x" in text
+    assert "woop-b-1 (leaf size 1) 18.00 MRPS vs embree 12.00 MRPS: 1.50x" in text
     assert "## PASS: 2." in text
 
 
@@ -72,6 +72,27 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
         "woop-b-w8", '{"kernel":"simd","leaf":"obbs","width":8}', 2)
 
 
+def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
+    # embree timed beside every variant (paired_with): woop-b's passes ran while the machine
+    # drifted, every pass of it and the embree pass beside it slowed alike, a different amount
+    # each; embree's own row ran in a fast spell. The row medians would say 9/12 = 0.75x; the
+    # pass-by-pass ratio is 0.85x wherever the drift fell, and names embree's passes beside it.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    rows["paired_variant"] = ""
+    woop = rows["variant"] == "woop-b"
+    slow = 1.0 / (1.0 + 0.1 * rows.loc[woop, "rep"])
+    rows.loc[woop, "paired_variant"] = "embree"
+    rows.loc[woop, "paired_mrps"] = rows.loc[woop, "mrps"] / 0.85 * slow
+    rows.loc[woop, "mrps"] *= slow
+    rows.to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text and ": 0.85x (target 0.8x)" in text, text
+    assert "## PASS: 2." in text
+    assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
+
+
 def test_rounds_pool_their_repetitions(tmp_path):
     # Three rounds of one config: in round 2 embree ran slow (half speed) and in round 3 woop-b
     # did. Pooled, each row's median is over all 3 × reps repetitions, so neither spell decides.
@@ -88,9 +109,9 @@ def test_rounds_pool_their_repetitions(tmp_path):
     assert (res.runs["reps"] == 3 * load(dirs[0]).runs["reps"]).all()
     text = bench.report(res)
     # The ratio of the undisturbed rounds (each median a little lower: 3 of 9 values halved).
-    assert "curly-t coherent: woop-b 8.10 vs embree 10.80 MRPS: 0.75x" in text, text
+    assert "curly-t coherent: woop-b 8.10 MRPS vs embree 10.80 MRPS: 0.75x" in text, text
     assert "3 rounds" in text
-    assert "curly-t coherent: woop-b 9.00 vs embree 6.00 MRPS: 1.50x" in bench.report(load(dirs[1]))  # one round alone
+    assert "curly-t coherent: woop-b 9.00 MRPS vs embree 6.00 MRPS: 1.50x" in bench.report(load(dirs[1]))  # one round alone
     assert cli.main(["bench", *map(str, dirs), "--out", str(tmp_path / "out")]) == 0
     assert "3 rounds" in (tmp_path / "out" / "bench.md").read_text()
     # Rounds of different configs are refused.

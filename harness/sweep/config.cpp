@@ -27,6 +27,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "leaf_size", "integer", "4", "most primitives per BVH leaf (1-16)"},
       {"", "seed", "integer", "1", "seed of the builds' random choices"},
       {"", "reference", "string", "null", "label of the variant whose hits the others are compared with (default: the first)"},
+      {"", "paired_with", "string", "null", "label of a variant (e.g. embree) timed beside every other: each timed pass of theirs is followed by one of it at the same thread count, written as `paired_mrps`, so a ratio to it can be taken pass by pass (the analysis bench does)"},
       {"", "heatmaps", "bool", "false", "also write heatmaps/<model>-<variant>[-θ].png of traversal cost per pixel"},
       {"", "renders", "bool", "false", "also write renders/<model>.png, a shaded image of each model"},
       {"models[]", "name", "string", "", "unique name: the `model` column"},
@@ -328,6 +329,12 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
   if (std::none_of(c.variants.begin(), c.variants.end(), [&](const VariantConfig& v) { return v.label == c.reference; }))
     top.fail("reference", "'" + c.reference + "' is not the label of a variant in this config");
   top.as_run["reference"] = c.reference;
+  c.paired_with = top.string("paired_with");
+  if (!c.paired_with.empty()) {
+    auto v = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == c.paired_with; });
+    if (v == c.variants.end()) top.fail("paired_with", "'" + c.paired_with + "' is not the label of a variant in this config");
+    if (find_variant(v->name).uses_theta) top.fail("paired_with", "'" + c.paired_with + "' is built per θ; pair with a variant that is not");
+  }
   c.heatmaps = top.get("heatmaps").get<bool>();
   c.renders = top.get("renders").get<bool>();
   c.as_run = top.as_run;

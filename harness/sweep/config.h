@@ -70,6 +70,7 @@ struct SweepConfig {
   unsigned warmup = 0, repetitions = 0, levels = 0, leaf_size = 0;
   uint64_t seed = 1;
   std::string reference;  ///< label of the variant the others' hits are compared with
+  std::string paired_with;  ///< label of the variant timed beside every other; empty: none
   bool heatmaps = false, renders = false;
   nlohmann::json as_run;  ///< the config with every default filled in (meta.json's "config")
 };

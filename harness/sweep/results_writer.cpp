@@ -14,7 +14,7 @@ namespace hb {
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> cols = {
       "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays", "threads",
-      "rep", "seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
+      "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
       "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
       "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth",
       "visits_aabb", "visits_quant", "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests",

@@ -95,7 +95,10 @@ struct ModelRun {
   std::shared_ptr<const std::vector<Curve>> curves;
   std::vector<RaySet> sets;
   std::map<RayKind, std::vector<Hit>> reference;  ///< the reference variant's hits
+  std::unique_ptr<Variant> paired;                ///< the paired_with variant, built once per model
 };
+
+double mrps_of(size_t rays, double seconds) { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
 
 VariantParams params_of(const SweepConfig& c, const VariantConfig& v, float theta) {
   VariantParams p;
@@ -243,6 +246,11 @@ class Runner {
         }
       });
     }
+    if (!c_.paired_with.empty()) {
+      SweepJob p = job_of(m, c_.paired_with);
+      progress_->note(mc.name + ": building " + p.label(c_) + " to time beside every variant (paired_with)");
+      run.paired = build(p, run).variant;
+    }
     for (const SweepJob& j : jobs) {
       progress_->start(j.label(c_));
       std::vector<ResultRow> rows = run_job(j, run);
@@ -251,12 +259,14 @@ class Runner {
     }
   }
 
-  SweepJob reference_job(size_t m) const {
+  /// The job of the variant labelled `label` on model m (its first θ, if it has any).
+  SweepJob job_of(size_t m, const std::string& label) const {
     for (size_t v = 0; v < c_.variants.size(); ++v)
-      if (c_.variants[v].label == c_.reference)
+      if (c_.variants[v].label == label)
         return {m, v, find_variant(c_.variants[v].name).uses_theta ? c_.models[m].thetas.front() : kB};
-    throw std::logic_error("reference variant not in config");
+    throw std::logic_error("variant '" + label + "' not in config");
   }
+  SweepJob reference_job(size_t m) const { return job_of(m, c_.reference); }
 
   /// A built variant and the peak resident memory its build added to the
   /// process (bytes): the kernel's high-water mark, reset before the build,
@@ -341,7 +351,10 @@ class Runner {
         count_text += (count_text.empty() ? " " : "+") + std::to_string(counts.back()) + "t";
       }
       progress_->start(j.label(c_) + " " + ray_kind_name(s.kind) + count_text);
-      std::vector<TraceResult> results = trace_rays_interleaved(*v, s.rays, c_.warmup, c_.repetitions, counts);
+      // The paired_with variant, if any, timed beside every other (not itself).
+      PairedSeries paired{run.paired && vc.label != c_.paired_with ? run.paired.get() : nullptr, {}};
+      std::vector<TraceResult> results =
+          trace_rays_interleaved(*v, s.rays, c_.warmup, c_.repetitions, counts, paired.variant ? &paired : nullptr);
       for (size_t k = 0; k < counts.size(); ++k) {
         const unsigned threads = counts[k];
         const TraceResult& r = results[k];
@@ -354,7 +367,11 @@ class Runner {
           row.set("threads", uint64_t(threads));
           row.set("rep", uint64_t(rep));
           row.set("seconds", r.seconds[rep]);
-          row.set("mrps", r.seconds[rep] > 0 ? double(s.rays.size()) / r.seconds[rep] * 1e-6 : 0.0);
+          row.set("mrps", mrps_of(s.rays.size(), r.seconds[rep]));
+          if (paired.variant) {
+            row.set("paired_variant", c_.paired_with);
+            row.set("paired_mrps", mrps_of(s.rays.size(), paired.seconds[k][rep]));
+          }
           if (r.counters) r.counters->for_each([&](const char* name, uint64_t v) { row.set(name, v); });
           row.set("hits", r.hit_count());
           row.set("hit_rate", s.rays.empty() ? 0.0 : double(r.hit_count()) / double(s.rays.size()));

@@ -102,6 +102,8 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
       {[](json& j) { j["models"][1]["name"] = "a"; }, "models[1].name: 'a' is also models[0]'s name"},
       {[](json& j) { j.erase("models"); }, "models: missing (required)"},
       {[](json& j) { j["reference"] = "woop-b"; }, "reference: 'woop-b' is not the label"},
+      {[](json& j) { j["paired_with"] = "woop-b"; }, "paired_with: 'woop-b' is not the label"},
+      {[](json& j) { j["paired_with"] = "quant-bt"; }, "paired_with: 'quant-bt' is built per θ"},
   };
   for (const Case& c : cases) {
     json j = minimal();

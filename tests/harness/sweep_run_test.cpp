@@ -46,7 +46,8 @@ SweepConfig tiny(bool with_embree, const std::string& dir) {
 }
 
 /// Columns that do not depend on timing or the process's memory: equal between any two runs of one config.
-const std::set<std::string> kTimed = {"seconds", "mrps", "build_s", "prim_gen_s", "compress_s", "build_peak_mem"};
+const std::set<std::string> kTimed = {"seconds", "mrps", "paired_mrps", "build_s", "prim_gen_s", "compress_s",
+                                      "build_peak_mem"};
 
 /// The rows' untimed cells, keyed by build, ray kind, threads and repetition.
 std::map<std::string, std::vector<std::string>> untimed(const std::vector<ResultRow>& rows) {
@@ -62,6 +63,27 @@ std::map<std::string, std::vector<std::string>> untimed(const std::vector<Result
 }
 
 std::vector<ResultRow> rows_of(const fs::path& dir) { return read_results((dir / "results.csv").string()); }
+
+TEST(Sweep, PairedWithTimesThatVariantBesideEveryOther) {
+  test::TempDir dir;
+  json j = tiny_config(true);
+  j["models"].erase(1);
+  j["paired_with"] = "embree";
+  SweepConfig c = parse_sweep_config(j, dir.str() + "/tiny.json");
+  run_sweep(c, {.out_dir = dir.str()});
+  std::vector<ResultRow> rows = rows_of(dir.path);
+  ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2 * 2 * 2);
+  for (const ResultRow& r : rows) {
+    SCOPED_TRACE(build_key(r) + " " + r.get("ray_kind") + " " + r.get("threads") + " " + r.get("rep"));
+    if (r.get("variant") == "embree") {
+      EXPECT_EQ(r.get("paired_variant"), "");  // not beside itself
+      EXPECT_EQ(r.get("paired_mrps"), "");
+    } else {
+      EXPECT_EQ(r.get("paired_variant"), "embree");
+      EXPECT_GT(std::stod(r.get("paired_mrps")), 0);
+    }
+  }
+}
 
 TEST(Sweep, WritesEveryRowWithProvenance) {
   test::TempDir dir;

@@ -4,6 +4,7 @@
 
 #include <tbb/global_control.h>
 
+#include <tuple>
 #include <utility>
 
 #include "harness/trace_run.h"
@@ -48,6 +49,42 @@ TEST(TraceRun, InterleavedRepetitionsAlternateThreadCountsAfterEveryWarmup) {
       {false, 2}, {false, 1}, {false, 2}, {false, 1}, {false, 2}, {false, 1},  // timed, interleaved
       {true, 2},  {true, 1}};                                                  // one counting pass each
   EXPECT_EQ(v.log, expected);
+}
+
+TEST(TraceRun, APairedVariantRunsRightAfterEveryPassAtItsCount) {
+  // Two variants logging into one list: each call appends (variant, counted?, thread limit).
+  std::vector<std::tuple<char, bool, int>> calls;
+  struct Tagged final : Variant {
+    char tag;
+    std::vector<std::tuple<char, bool, int>>* calls;
+    Tagged(char t, std::vector<std::tuple<char, bool, int>>* c) : tag(t), calls(c) {}
+    void build(std::shared_ptr<const std::vector<Curve>>, const VariantParams&) override {}
+    void trace(std::span<const Ray>, std::span<Hit>) const override { log(false); }
+    std::optional<TraversalCounters> trace_counted(std::span<const Ray>, std::span<Hit>) const override {
+      log(true);
+      return TraversalCounters{};
+    }
+    const BuildReport& report() const override { return report_; }
+    void log(bool counted) const {
+      calls->emplace_back(tag, counted,
+                          int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    }
+    BuildReport report_;
+  };
+  Tagged v('v', &calls), e('e', &calls);
+  std::vector<Ray> rays(3);
+  const unsigned counts[] = {2, 1};
+  PairedSeries paired{&e, {}};
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 1, 2, counts, &paired);
+  ASSERT_EQ(paired.seconds.size(), 2u);
+  EXPECT_EQ(paired.seconds[0].size(), 2u);
+  EXPECT_EQ(paired.seconds[1].size(), 2u);
+  const std::vector<std::tuple<char, bool, int>> expected = {
+      {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // warmup
+      {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // repetition 0
+      {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // repetition 1
+      {'v', true, 2},  {'v', true, 1}};                                    // v's counting passes only
+  EXPECT_EQ(calls, expected);
 }
 
 TEST(TraceRun, OneCountGivesWhatTheSingleSeriesGives) {
