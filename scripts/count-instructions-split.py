@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+# scripts/count-instructions --split: one timed pass's instructions, branch misses and L1d
+# misses per ray, split by the case of the traversal loop (core/bvh/traversal.h) they run in
+# and the function inlined there (node tests, leaf boxes, curve tests; "its own code" is the
+# loop's bookkeeping). From callgrind's per-instruction costs (--dump-instr=yes) and objdump's
+# inline chains of the uncounted traversal loops, which only timed passes run.
+#   count-instructions-split.py CALLGRIND_FILE BINARY RAYS TRAVERSAL_H
+import collections, re, subprocess, sys
+cg, binary, rays, source = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+# The uncounted traversal loops (Count = false): every timed pass runs in them, nothing else does.
+ranges = []
+for line in subprocess.run(["nm", "-S", binary], capture_output=True, text=True, check=True).stdout.splitlines():
+    f = line.split()
+    if len(f) == 4 and re.search(r"traverse_layoutILi\d+ELb0E", f[3]):
+        ranges.append((int(f[0], 16), int(f[0], 16) + int(f[1], 16), f[3]))
+if not ranges:
+    sys.exit("count-instructions: no traverse_layout symbols in " + binary)
+# Which case of the loop a line of traversal.h belongs to.
+cases, bounds = [], []
+for n, text in enumerate(open(source), 1):
+    m = re.search(r"case NodeType::(\w+):", text)
+    if m:
+        bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
+    elif "if (f.n > 0) {" in text:
+        bounds.append((n, "order, push, pop"))
+    elif "auto prefetch_node" in text:
+        bounds.append((n, "push: prefetch"))
+    elif "auto needs_frame" in text or "for (;;) {" in text and not any(w == "dispatch" for _, w in bounds):
+        bounds.append((n, "push: frames" if "needs_frame" in text else "dispatch"))
+def case_of(line):
+    name = "setup"
+    for start, what in bounds:
+        if line >= start:
+            name = what
+    return name
+def demangle(symbol):
+    """The function's name without namespace hb, return type, template arguments or parameters."""
+    name = subprocess.run(["c++filt", symbol], capture_output=True, text=True).stdout.strip()
+    while re.search(r"<[^<>]*>", name):
+        name = re.sub(r"<[^<>]*>", "", name)
+    name = re.sub(r"\(.*", "", name).split()[-1]
+    return name.replace("hb::", "")
+callee_of = {}
+for lo, hi, _ in ranges:
+    out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
+                          f"--stop-address={hi:#x}", binary], capture_output=True, text=True, check=True).stdout
+    frames, func = [], None
+    for line in out.splitlines():
+        m = re.match(r"^\s+([0-9a-f]+):\t", line)
+        if m:
+            # frames: (function, location) innermost first; the callee is the frame inlined into traverse_layout.
+            k = next((i for i, (f, _) in enumerate(frames) if f and "traverse_layout" in f), None)
+            if k is None:
+                callee_of[int(m.group(1), 16)] = ("?", "")
+            else:
+                line_no = int(frames[k][1].rsplit(":", 1)[1].split()[0])
+                callee = demangle(frames[k - 1][0]) if k > 0 and frames[k - 1][0] else ""
+                callee_of[int(m.group(1), 16)] = (case_of(line_no), callee)
+            continue
+        m = re.match(r"^(\S+)\(\):$", line)
+        if m:
+            func = m.group(1)
+            continue
+        m = re.match(r"^inlined by (\S+) \((\S+)\)", line)
+        if m:
+            frames.append((m.group(2), m.group(1)))
+        elif line.startswith("/"):
+            frames = [(func, line.strip())]
+events, costs, last, skip = [], collections.defaultdict(lambda: None), 0, False
+for line in open(cg):
+    if line.startswith("events:"):
+        events = line.split()[1:]
+        continue
+    if line.startswith("calls="):
+        skip = True
+        continue
+    if not line or not (line[0] in "+-*" or line[0].isdigit()):
+        continue
+    parts = line.split()
+    a = parts[0]
+    addr = int(a, 16) if a.startswith("0x") else last + int(a[1:], 0) if a[0] == "+" else \
+        last - int(a[1:], 0) if a[0] == "-" else last if a == "*" else None
+    if addr is None:
+        continue
+    last = addr
+    if skip:
+        skip = False
+        continue
+    if addr in callee_of:
+        v = [int(x) for x in parts[2:]] + [0] * (len(events) - len(parts[2:]))
+        costs[addr] = v if costs[addr] is None else [x + y for x, y in zip(costs[addr], v)]
+idx = {e: i for i, e in enumerate(events)}
+total = collections.Counter()
+split = collections.defaultdict(collections.Counter)
+for addr, v in costs.items():
+    key = callee_of[addr]
+    for name, cols in (("instructions", ["Ir"]), ("branch misses", ["Bcm", "Bim"]), ("L1d misses", ["D1mr", "D1mw"])):
+        n = sum(v[idx[c]] for c in cols if c in idx)
+        split[key][name] += n
+        total[name] += n
+print(f"{'case':18s} {'inlined function':32s} {'instructions':>12s} {'branch misses':>13s} {'L1d misses':>10s}  (per ray)")
+for key, c in sorted(split.items(), key=lambda kv: -kv[1]["instructions"]):
+    if c["instructions"] / rays < 5:
+        continue
+    print(f"{key[0]:18s} {key[1] or '(its own code)':32s} {c['instructions'] / rays:12,.0f} {c['branch misses'] / rays:13.1f} "
+          f"{c['L1d misses'] / rays:10.1f}")
+print(f"{'all':18s} {'':32s} {total['instructions'] / rays:12,.0f} {total['branch misses'] / rays:13.1f} {total['L1d misses'] / rays:10.1f}")
