@@ -70,6 +70,12 @@ def _best_over_embree(rows: pd.DataFrame, e: pd.Series) -> tuple[pd.Series, floa
     return rows.iloc[i], ratios[i][0], ratios[i][1]
 
 
+def _times(r: float, target: float) -> str:
+    """A ratio as "0.75x", with a third decimal where two would round it onto the target it misses."""
+    text = f"{r:.2f}"
+    return (f"{r:.3f}" if float(text) == target and r < target else text) + "x"
+
+
 def _verdict(ok: bool | None) -> str:
     return "CANNOT JUDGE" if ok is None else ("PASS" if ok else "FAIL")
 
@@ -92,7 +98,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
             out.append((r >= QUANT_OVER_EMBREE,
                         f"{m} {kind}: {_name(best)} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
                         f"({best['mem_total'] / 1e6:.2f} MB) vs {against} "
-                        f"({e['mem_total'] / 1e6:.2f} MB): {r:.2f}x (target {QUANT_OVER_EMBREE}x)"))
+                        f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
     return out
 
 
@@ -108,7 +114,7 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
                 continue
             w, r, against = _best_over_embree(ws, e)
             out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} MRPS vs {against}: "
-                                              f"{r:.2f}x (target {WOOP_OVER_EMBREE}x)"))
+                                              f"{_times(r, WOOP_OVER_EMBREE)} (target {WOOP_OVER_EMBREE}x)"))
     return out
 
 
@@ -152,7 +158,7 @@ def target4(runs: pd.DataFrame) -> list[tuple[bool | None, str]]:
     for v, g in ratio.groupby("variant", sort=False):
         worst = g.loc[g["ratio"].idxmin()]
         theta = "" if pd.isna(worst["theta"]) else f" θ={worst['theta']:g}"
-        out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread, smallest {worst['ratio']:.2f}x "
+        out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread, smallest {_times(worst['ratio'], SCALING)} "
                                               f"({worst['model']}{theta} {worst['ray_kind']}), median "
                                               f"{g['ratio'].median():.2f}x (target {SCALING}x)"))
     return out

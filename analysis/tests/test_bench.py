@@ -93,6 +93,12 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
 
 
+def test_a_ratio_just_below_its_target_shows_a_third_decimal():
+    assert bench._times(0.7966, 0.8) == "0.797x"
+    assert bench._times(0.8004, 0.8) == "0.80x"  # a pass needs no more
+    assert bench._times(0.75, 0.8) == "0.75x"
+
+
 def test_rounds_pool_their_repetitions(tmp_path):
     # Three rounds of one config: in round 2 embree ran slow (half speed) and in round 3 woop-b
     # did. Pooled, each row's median is over all 3 × reps repetitions, so neither spell decides.
