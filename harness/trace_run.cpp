@@ -76,8 +76,11 @@ std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<cons
   for (unsigned i = 0; i < repetitions; ++i)
     for (size_t k = 0; k < threads.size(); ++k)
       with_threads(threads[k], [&] {
+        // The pair in turns first and second, so neither always runs after the other.
+        const bool paired_first = paired && i % 2 == 1;
+        if (paired_first) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
         out[k].seconds.push_back(timed_pass(v, rays, out[k].hits));
-        if (paired) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
+        if (paired && !paired_first) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
       });
   for (size_t k = 0; k < threads.size(); ++k)
     with_threads(threads[k], [&] { out[k].counters = v.trace_counted(rays, out[k].hits); });

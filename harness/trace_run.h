@@ -43,8 +43,10 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
 /// (thread scaling) is not skewed by when each count happened to run.
 ///
 /// With `paired`, a second variant is timed beside it: its warmup after v's at
-/// each count, and each of v's timed passes followed by one of its own at the
-/// same count, whose seconds go to paired->seconds[count][repetition]. The
+/// each count, and beside each of v's timed passes one of its own at the same
+/// count, after v's in even repetitions and before it in odd ones (so that
+/// neither always inherits the other's caches), whose seconds go to
+/// paired->seconds[count][repetition]. The
 /// ratio of two passes minutes apart carries the machine's drift between
 /// them; of two passes side by side, little of it.
 struct PairedSeries {

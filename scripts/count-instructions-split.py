@@ -25,8 +25,12 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, "order, push, pop"))
     elif "auto prefetch_node" in text:
         bounds.append((n, "push: prefetch"))
-    elif "auto needs_frame" in text or "for (;;) {" in text and not any(w == "dispatch" for _, w in bounds):
-        bounds.append((n, "push: frames" if "needs_frame" in text else "dispatch"))
+    elif "auto needs_frame" in text:
+        bounds.append((n, "push: frames"))
+    elif "const Curve* curves = " in text:
+        bounds.append((n, "setup"))
+    elif "for (;;) {" in text and not any(w == "dispatch" for _, w in bounds):
+        bounds.append((n, "dispatch"))
 def case_of(line):
     name = "setup"
     for start, what in bounds:
@@ -44,10 +48,14 @@ callee_of = {}
 for lo, hi, _ in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
                           f"--stop-address={hi:#x}", binary], capture_output=True, text=True, check=True).stdout
-    frames, func = [], None
+    # objdump prints an instruction's location line only when it changes, and
+    # its "inlined by" lines again whenever its chain does: a chain that
+    # follows an instruction restarts from the last location.
+    frames, func, after_instruction = [], None, False
     for line in out.splitlines():
         m = re.match(r"^\s+([0-9a-f]+):\t", line)
         if m:
+            after_instruction = True
             # frames: (function, location) innermost first; the callee is the frame inlined into traverse_layout.
             k = next((i for i, (f, _) in enumerate(frames) if f and "traverse_layout" in f), None)
             if k is None:
@@ -63,13 +71,21 @@ for lo, hi, _ in ranges:
             continue
         m = re.match(r"^inlined by (\S+) \((\S+)\)", line)
         if m:
+            if after_instruction:
+                frames = frames[:1]
             frames.append((m.group(2), m.group(1)))
         elif line.startswith("/"):
             frames = [(func, line.strip())]
-events, costs, last, skip = [], collections.defaultdict(lambda: None), 0, False
+        after_instruction = False
+events, positions, costs, last, skip = [], 1, collections.defaultdict(lambda: None), 0, False
 for line in open(cg):
     if line.startswith("events:"):
         events = line.split()[1:]
+        continue
+    if line.startswith("positions:"):
+        positions = len(line.split()) - 1  # instr [line]
+        if line.split()[1] != "instr":
+            sys.exit("count-instructions: callgrind ran without --dump-instr=yes")
         continue
     if line.startswith("calls="):
         skip = True
@@ -82,12 +98,12 @@ for line in open(cg):
         last - int(a[1:], 0) if a[0] == "-" else last if a == "*" else None
     if addr is None:
         continue
-    last = addr
-    if skip:
+    if skip:  # a call's inclusive cost: the callee's, not this instruction's
         skip = False
         continue
+    last = addr
     if addr in callee_of:
-        v = [int(x) for x in parts[2:]] + [0] * (len(events) - len(parts[2:]))
+        v = [int(x) for x in parts[positions:]] + [0] * (len(events) - len(parts[positions:]))
         costs[addr] = v if costs[addr] is None else [x + y for x, y in zip(costs[addr], v)]
 idx = {e: i for i, e in enumerate(events)}
 total = collections.Counter()

@@ -71,9 +71,11 @@ def _best_over_embree(rows: pd.DataFrame, e: pd.Series) -> tuple[pd.Series, floa
 
 
 def _times(r: float, target: float) -> str:
-    """A ratio as "0.75x", with a third decimal where two would round it onto the target it misses."""
-    text = f"{r:.2f}"
-    return (f"{r:.3f}" if float(text) == target and r < target else text) + "x"
+    """A ratio as "0.75x", with more decimals where two would round it onto the target it misses."""
+    digits = 2
+    while r < target and float(f"{r:.{digits}f}") >= target and digits < 6:
+        digits += 1
+    return f"{r:.{digits}f}x"
 
 
 def _verdict(ok: bool | None) -> str:

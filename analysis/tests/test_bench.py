@@ -77,24 +77,41 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     # drifted, every pass of it and the embree pass beside it slowed alike, a different amount
     # each; embree's own row ran in a fast spell. The row medians would say 9/12 = 0.75x; the
     # pass-by-pass ratio is 0.85x wherever the drift fell, and names embree's passes beside it.
+    # The pairs' ratios differ (0.75x in the third pass, 0.85x otherwise), so that their median
+    # (0.85x) is not the ratio of the medians of the two columns.
     import pandas as pd
     run = synthetic.write(tmp_path / "run")
     rows = pd.read_csv(run / "results.csv")
     rows["paired_variant"] = ""
     woop = rows["variant"] == "woop-b"
+    assert rows.loc[woop, "rep"].max() >= 2  # at least three pairs per row
     slow = 1.0 / (1.0 + 0.1 * rows.loc[woop, "rep"])
+    ratio = rows.loc[woop, "rep"].map(lambda rep: 0.75 if rep == 2 else 0.85)
     rows.loc[woop, "paired_variant"] = "embree"
-    rows.loc[woop, "paired_mrps"] = rows.loc[woop, "mrps"] / 0.85 * slow
+    rows.loc[woop, "paired_mrps"] = rows.loc[woop, "mrps"] / ratio * slow
     rows.loc[woop, "mrps"] *= slow
+    reps = rows[woop & (rows["model"] == "curly-t") & (rows["ray_kind"] == "coherent") & (rows["threads"] == 2)]
+    assert abs(reps["mrps"].median() / reps["paired_mrps"].median() - 0.85) > 0.01
     rows.to_csv(run / "results.csv", index=False)
     text = bench.report(load(run))
     assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text and ": 0.85x (target 0.8x)" in text, text
     assert "## PASS: 2." in text
     assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
 
+    # Paired with another variant, a row's ratio to embree is the ratio of the rows' medians
+    # again (woop-b's drifted median 8.25 MRPS).
+    rows["paired_variant"] = rows["paired_variant"].replace("embree", "embree-4v")
+    rows.to_csv(run / "results.csv", index=False)
+    assert "curly-t coherent: woop-b 8.25 MRPS vs embree 12.00 MRPS: 0.69x" in bench.report(load(run))
+
+    # Results from before the paired columns load and give the same.
+    rows.drop(columns=["paired_variant", "paired_mrps"]).to_csv(run / "results.csv", index=False)
+    assert "curly-t coherent: woop-b 8.25 MRPS vs embree 12.00 MRPS: 0.69x" in bench.report(load(run))
+
 
 def test_a_ratio_just_below_its_target_shows_a_third_decimal():
     assert bench._times(0.7966, 0.8) == "0.797x"
+    assert bench._times(0.79996, 0.8) == "0.79996x"
     assert bench._times(0.8004, 0.8) == "0.80x"  # a pass needs no more
     assert bench._times(0.75, 0.8) == "0.75x"
 

@@ -117,10 +117,14 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   static constexpr unsigned kShift[4] = {3, 3, 3, 7};
   static constexpr unsigned kStride[4] = {sizeof(AABBNode<W>), sizeof(OBBNode<W>), sizeof(QuantNode<W>),
                                           Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef))};
-  // One line more the same way: a node's fourth (a 4-wide OBB node has four),
-  // a boxed leaf's references.
-  const char* const base_more[4] = {base[0] + 192, base[1] + 192, base[2] + 192,
-                                    reinterpret_cast<const char*>(bvh.leaf_refs.data()) + (Boxes ? 0 : 192)};
+  // One line more the same way, for every type alike (so without a branch):
+  // 192 bytes on, the last line of a 4-wide OBB node (past the end of the
+  // smaller nodes, and at width 8 the line asked for below), and a boxed
+  // leaf's first line of references. As addresses, not pointers: a type
+  // without nodes has no array to offset.
+  const uintptr_t base_more[4] = {
+      uintptr_t(base[0]) + 192, uintptr_t(base[1]) + 192, uintptr_t(base[2]) + 192,
+      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192)};
   static constexpr unsigned kStrideMore[4] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(SegmentRef))};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
     const unsigned t = unsigned(c.bits & 3u);  // empty children are never pushed
@@ -128,9 +132,10 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     __builtin_prefetch(p);
     __builtin_prefetch(p + 64);
     __builtin_prefetch(p + 128);
-    __builtin_prefetch(base_more[t] + (c.bits >> kShift[t]) * kStrideMore[t]);
-    // An 8-wide AABB node spans 4 lines; the rest of an 8-wide OBB node's 7
-    // come on demand (asking for them too measured no gain).
+    __builtin_prefetch(reinterpret_cast<const void*>(base_more[t] + (c.bits >> kShift[t]) * kStrideMore[t]));
+    // An 8-wide AABB node spans 4 lines (a boxed leaf of 16 its codes 5); the
+    // rest of an 8-wide OBB node's 7 come on demand (asking for them too
+    // measured no gain).
     if constexpr (W == 8) __builtin_prefetch(p + 192);
   };
   auto needs_frame = [](NodeRef c) {

@@ -27,7 +27,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "leaf_size", "integer", "4", "most primitives per BVH leaf (1-16)"},
       {"", "seed", "integer", "1", "seed of the builds' random choices"},
       {"", "reference", "string", "null", "label of the variant whose hits the others are compared with (default: the first)"},
-      {"", "paired_with", "string", "null", "label of a variant (e.g. embree) timed beside every other: each timed pass of theirs is followed by one of it at the same thread count, written as `paired_mrps`, so a ratio to it can be taken pass by pass (the analysis bench does)"},
+      {"", "paired_with", "string", "null", "label of a variant (e.g. embree) timed beside every other: beside each timed pass of theirs one of it at the same thread count (after it, then before it, in turns), written as `paired_mrps`, so a ratio to it can be taken pass by pass (the analysis bench does)"},
       {"", "heatmaps", "bool", "false", "also write heatmaps/<model>-<variant>[-θ].png of traversal cost per pixel"},
       {"", "renders", "bool", "false", "also write renders/<model>.png, a shaded image of each model"},
       {"models[]", "name", "string", "", "unique name: the `model` column"},

@@ -82,7 +82,7 @@ TEST(TraceRun, APairedVariantRunsRightAfterEveryPassAtItsCount) {
   const std::vector<std::tuple<char, bool, int>> expected = {
       {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // warmup
       {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // repetition 0
-      {'v', false, 2}, {'e', false, 2}, {'v', false, 1}, {'e', false, 1},  // repetition 1
+      {'e', false, 2}, {'v', false, 2}, {'e', false, 1}, {'v', false, 1},  // repetition 1: the pair in turn
       {'v', true, 2},  {'v', true, 1}};                                    // v's counting passes only
   EXPECT_EQ(calls, expected);
 }
