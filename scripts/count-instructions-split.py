@@ -5,18 +5,18 @@
 # loop's bookkeeping). From callgrind's per-instruction costs (--dump-instr=yes) and objdump's
 # inline chains of the uncounted traversal loops, which only timed passes run.
 #   count-instructions-split.py CALLGRIND_FILE BINARY RAYS TRAVERSAL_H
-import collections, re, subprocess, sys
+import collections, functools, re, subprocess, sys
 cg, binary, rays, source = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
 # The uncounted traversal loops (Count = false): every timed pass runs in them, nothing else does.
 ranges = []
 for line in subprocess.run(["nm", "-S", binary], capture_output=True, text=True, check=True).stdout.splitlines():
     f = line.split()
     if len(f) == 4 and re.search(r"traverse_layoutILi\d+ELb0E", f[3]):
-        ranges.append((int(f[0], 16), int(f[0], 16) + int(f[1], 16), f[3]))
+        ranges.append((int(f[0], 16), int(f[0], 16) + int(f[1], 16)))
 if not ranges:
     sys.exit("count-instructions: no traverse_layout symbols in " + binary)
 # Which case of the loop a line of traversal.h belongs to.
-cases, bounds = [], []
+bounds = []
 for n, text in enumerate(open(source), 1):
     m = re.search(r"case NodeType::(\w+):", text)
     if m:
@@ -37,6 +37,7 @@ def case_of(line):
         if line >= start:
             name = what
     return name
+@functools.lru_cache(maxsize=None)
 def demangle(symbol):
     """The function's name without namespace hb, return type, template arguments or parameters."""
     name = subprocess.run(["c++filt", symbol], capture_output=True, text=True).stdout.strip()
@@ -45,7 +46,7 @@ def demangle(symbol):
     name = re.sub(r"\(.*", "", name).split()[-1]
     return name.replace("hb::", "")
 callee_of = {}
-for lo, hi, _ in ranges:
+for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
                           f"--stop-address={hi:#x}", binary], capture_output=True, text=True, check=True).stdout
     # objdump prints an instruction's location line only when it changes, and
@@ -77,7 +78,7 @@ for lo, hi, _ in ranges:
         elif line.startswith("/"):
             frames = [(func, line.strip())]
         after_instruction = False
-events, positions, costs, last, skip = [], 1, collections.defaultdict(lambda: None), 0, False
+events, positions, costs, last, skip = [], 1, {}, 0, False
 for line in open(cg):
     if line.startswith("events:"):
         events = line.split()[1:]
@@ -104,7 +105,7 @@ for line in open(cg):
     last = addr
     if addr in callee_of:
         v = [int(x) for x in parts[positions:]] + [0] * (len(events) - len(parts[positions:]))
-        costs[addr] = v if costs[addr] is None else [x + y for x, y in zip(costs[addr], v)]
+        costs[addr] = [x + y for x, y in zip(costs.get(addr, [0] * len(v)), v)]
 idx = {e: i for i, e in enumerate(events)}
 total = collections.Counter()
 split = collections.defaultdict(collections.Counter)

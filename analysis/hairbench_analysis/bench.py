@@ -15,7 +15,7 @@
 
 All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
 embree beside every variant (config key paired_with: embree), the ratios of 1 and 2 are the
-medians of the pass-by-pass ratios to embree's pass right after, and the best configuration is
+medians of the pass-by-pass ratios to embree's pass beside each, and the best configuration is
 chosen by them. Writes bench.md.
 """
 from __future__ import annotations

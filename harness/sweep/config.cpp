@@ -324,17 +324,19 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
       top.as_run["variants"][i]["leaf_size"] = c.leaf_size;
     }
   c.seed = top.integer("seed");
+  // The variant a top-level key names by its label.
+  auto labelled = [&](const char* key, const std::string& label) -> const VariantConfig& {
+    auto v = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == label; });
+    if (v == c.variants.end()) top.fail(key, "'" + label + "' is not the label of a variant in this config");
+    return *v;
+  };
   c.reference = top.string("reference");
   if (c.reference.empty()) c.reference = c.variants.front().label;
-  if (std::none_of(c.variants.begin(), c.variants.end(), [&](const VariantConfig& v) { return v.label == c.reference; }))
-    top.fail("reference", "'" + c.reference + "' is not the label of a variant in this config");
+  labelled("reference", c.reference);
   top.as_run["reference"] = c.reference;
   c.paired_with = top.string("paired_with");
-  if (!c.paired_with.empty()) {
-    auto v = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == c.paired_with; });
-    if (v == c.variants.end()) top.fail("paired_with", "'" + c.paired_with + "' is not the label of a variant in this config");
-    if (find_variant(v->name).uses_theta) top.fail("paired_with", "'" + c.paired_with + "' is built per θ; pair with a variant that is not");
-  }
+  if (!c.paired_with.empty() && find_variant(labelled("paired_with", c.paired_with).name).uses_theta)
+    top.fail("paired_with", "'" + c.paired_with + "' is built per θ; pair with a variant that is not");
   c.heatmaps = top.get("heatmaps").get<bool>();
   c.renders = top.get("renders").get<bool>();
   c.as_run = top.as_run;
