@@ -23,6 +23,7 @@ uint64_t BvhOf<W>::hash() const {
   uint64_t h = 0xcbf29ce484222325ull;
   fnv_vec(h, aabb_nodes);
   fnv_vec(h, obb_nodes);
+  if (!obb4_nodes.empty()) fnv_vec(h, obb4_nodes);  // 4-wide hierarchies keep their hashes
   fnv_vec(h, quant_nodes);
   fnv_vec(h, leaf_refs);
   if (!leaf_boxes.empty()) fnv_vec(h, leaf_boxes);  // the paper's layouts keep their hashes

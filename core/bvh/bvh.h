@@ -44,6 +44,9 @@ struct BvhOf {
   static constexpr int kWidth = W;
   std::vector<AABBNode<W>> aabb_nodes;
   std::vector<OBBNode<W>> obb_nodes;
+  /// 8-wide only: the OBB nodes of at most four children, at half the size
+  /// (NodeType::obb4); a W = 4 hierarchy keeps this empty.
+  std::vector<OBBNode<4>> obb4_nodes;
   std::vector<QuantNode<W>> quant_nodes;
   std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
   LeafLayout leaf_layout = LeafLayout::refs;
@@ -62,7 +65,7 @@ struct BvhOf {
     MemoryBytes m;
     m.aabb = aabb_nodes.size() * sizeof(AABBNode<W>);
     m.quant = quant_nodes.size() * sizeof(QuantNode<W>);
-    m.obb = obb_nodes.size() * sizeof(OBBNode<W>);
+    m.obb = obb_nodes.size() * sizeof(OBBNode<W>) + obb4_nodes.size() * sizeof(OBBNode<4>);
     m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;

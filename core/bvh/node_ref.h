@@ -13,6 +13,7 @@ enum class NodeType : uint8_t {
   quant = 2,  ///< QuantNode4, 56 B
   leaf = 3,   ///< run of SegmentRefs in the leaf array
   empty = 4,  ///< unused child slot
+  obb4 = 5,   ///< OBBNode4 in an 8-wide hierarchy: an OBB node of at most four children (224 B)
 };
 
 /// Bit layout (low to high):

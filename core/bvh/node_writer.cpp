@@ -40,25 +40,9 @@ class Writer {
     const BuildNode& n = tree_.nodes[c.index];
     if (n.child_count > W)
       throw Error("a node of " + std::to_string(n.child_count) + " children in a " + std::to_string(W) + "-wide layout");
-    if (n.oriented) {
-      uint64_t id = bvh_.obb_nodes.size();
-      bvh_.obb_nodes.emplace_back();
-      OBBNode<W> node{};
-      float m[3][4];
-      for (int i = 0; i < W; ++i) {
-        if (i < n.child_count) {
-          obb_to_unit_box(tree_.obbs[n.obbs][i], m);
-        } else {  // empty slot: a box no ray reaches (it is also marked empty)
-          for (auto& row : m) row[0] = row[1] = row[2] = 0.0f, row[3] = 2.0f;
-        }
-        for (int r = 0; r < 3; ++r)
-          for (int k = 0; k < 4; ++k) node.m[r][k][i] = m[r][k];
-        node.child[i] =
-            i < n.child_count ? write(n.child[i], true, n.child[i].aabb, &tree_.obbs[n.obbs][i]) : NodeRef{};
-      }
-      bvh_.obb_nodes[id] = node;
-      return NodeRef::node(NodeType::obb, id);
-    }
+    if constexpr (W == 8)
+      if (n.oriented && n.child_count <= 4) return write_obb<4>(n, bvh_.obb4_nodes, NodeType::obb4);
+    if (n.oriented) return write_obb<W>(n, bvh_.obb_nodes, NodeType::obb);
     if (layout_.quantize && !parent_uses_obb) {
       uint64_t id = bvh_.quant_nodes.size();
       bvh_.quant_nodes.emplace_back();
@@ -102,6 +86,27 @@ class Writer {
   }
 
  private:
+  /// An OBB node of N ≥ child_count slots, appended to `nodes`.
+  template <int N>
+  NodeRef write_obb(const BuildNode& n, std::vector<OBBNode<N>>& nodes, NodeType type) {
+    const uint64_t id = nodes.size();
+    nodes.emplace_back();
+    OBBNode<N> node{};
+    float m[3][4];
+    for (int i = 0; i < N; ++i) {
+      if (i < n.child_count) {
+        obb_to_unit_box(tree_.obbs[n.obbs][i], m);
+      } else {  // empty slot: a box no ray reaches (it is also marked empty)
+        for (auto& row : m) row[0] = row[1] = row[2] = 0.0f, row[3] = 2.0f;
+      }
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 4; ++k) node.m[r][k][i] = m[r][k];
+      node.child[i] = i < n.child_count ? write(n.child[i], true, n.child[i].aabb, &tree_.obbs[n.obbs][i]) : NodeRef{};
+    }
+    nodes[id] = node;
+    return NodeRef::node(type, id);
+  }
+
   const BuildTree& tree_;
   const std::vector<Curve>& curves_;
   const LayoutConfig& layout_;
@@ -167,6 +172,7 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
   bvh.obb_nodes.shrink_to_fit();
+  bvh.obb4_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
   bvh.leaf_boxes.shrink_to_fit();

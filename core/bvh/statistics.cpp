@@ -54,17 +54,22 @@ struct Walker {
         }
         return d + 1;
       }
-      case NodeType::obb: {
-        ++s.obb_nodes;
-        s.sah_cost += costs.obb_node * area;
-        const OBBNode<W>& n = bvh.obb_nodes[ref.index()];
-        unsigned d = 0;
-        for (int i = 0; i < W; ++i)
-          if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], Box3f{}, obb_half_area(n, i)));
-        return d + 1;
-      }
+      case NodeType::obb:
+        return walk_obb(bvh.obb_nodes[ref.index()], area);
+      case NodeType::obb4:
+        return walk_obb(bvh.obb4_nodes[ref.index()], area);
     }
     return 0;
+  }
+
+  template <int N>
+  unsigned walk_obb(const OBBNode<N>& n, double area) {
+    ++s.obb_nodes;
+    s.sah_cost += costs.obb_node * area;
+    unsigned d = 0;
+    for (int i = 0; i < N; ++i)
+      if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], Box3f{}, obb_half_area(n, i)));
+    return d + 1;
   }
 };
 

@@ -87,6 +87,23 @@ struct Found {
   ChildFrame frame[W];
 };
 
+/// The children of an OBB node of N slots that the ray enters, into `f`
+/// (with boxed leaves, each with the ray in its box: read only for leaves).
+template <bool Simd, bool Boxes, int N, int W>
+[[gnu::always_inline]] inline void visit_obb(const OBBNode<N>& n, const RayPrecomp& r, float tfar, Found<W>& f) {
+  UnitRays<N> unit;
+  UnitRays<N>* want = Boxes ? &unit : nullptr;
+  ChildHits<N> h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
+  if constexpr (Boxes) to_leaf_rays<Simd>(unit);
+  for (int m = h.mask; m; m &= m - 1) {
+    int i = __builtin_ctz(m);
+    f.ref[f.n] = n.child[i];
+    f.entry[f.n] = h.entry[i];
+    if constexpr (Boxes) f.frame[f.n] = as_frame(unit.leaf_ray(i));
+    ++f.n;
+  }
+}
+
 }  // namespace detail
 
 /// Entries a traversal stack of W-wide nodes may need: W − 1 per level on a
@@ -109,25 +126,33 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   // Pushed children are asked for at once, so their loads overlap the work
   // before they are popped: where a reference's node begins, by type (for a
   // leaf, its codes or references), without a branch.
-  const char* const base[4] = {reinterpret_cast<const char*>(bvh.aabb_nodes.data()),
+  // Indexed by the reference's type (0 … 7; obb4 only in 8-wide hierarchies,
+  // empty and the unused types never pushed).
+  const char* const base[8] = {reinterpret_cast<const char*>(bvh.aabb_nodes.data()),
                                reinterpret_cast<const char*>(bvh.obb_nodes.data()),
                                reinterpret_cast<const char*>(bvh.quant_nodes.data()),
                                Boxes ? reinterpret_cast<const char*>(bvh.leaf_boxes.data())
-                                     : reinterpret_cast<const char*>(bvh.leaf_refs.data())};
-  static constexpr unsigned kShift[4] = {3, 3, 3, 7};
-  static constexpr unsigned kStride[4] = {sizeof(AABBNode<W>), sizeof(OBBNode<W>), sizeof(QuantNode<W>),
-                                          Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef))};
+                                     : reinterpret_cast<const char*>(bvh.leaf_refs.data()),
+                               nullptr,
+                               reinterpret_cast<const char*>(bvh.obb4_nodes.data()),
+                               nullptr,
+                               nullptr};
+  static constexpr unsigned kShift[8] = {3, 3, 3, 7, 3, 3, 3, 3};
+  static constexpr unsigned kStride[8] = {sizeof(AABBNode<W>), sizeof(OBBNode<W>), sizeof(QuantNode<W>),
+                                          Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef)), 0,
+                                          sizeof(OBBNode<4>), 0, 0};
   // One line more the same way, for every type alike (so without a branch):
   // 192 bytes on, the last line of a 4-wide OBB node (past the end of the
   // smaller nodes, and at width 8 the line asked for below), and a boxed
   // leaf's first line of references. As addresses, not pointers: a type
   // without nodes has no array to offset.
-  const uintptr_t base_more[4] = {
+  const uintptr_t base_more[8] = {
       uintptr_t(base[0]) + 192, uintptr_t(base[1]) + 192, uintptr_t(base[2]) + 192,
-      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192)};
-  static constexpr unsigned kStrideMore[4] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(SegmentRef))};
+      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192), 0, uintptr_t(base[5]) + 192, 0, 0};
+  static constexpr unsigned kStrideMore[8] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(SegmentRef)),
+                                              0, kStride[5], 0, 0};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
-    const unsigned t = unsigned(c.bits & 3u);  // empty children are never pushed
+    const unsigned t = unsigned(c.bits & 7u);  // empty children are never pushed
     const char* p = base[t] + (c.bits >> kShift[t]) * kStride[t];
     __builtin_prefetch(p);
     __builtin_prefetch(p + 64);
@@ -184,22 +209,16 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         }
         break;
       }
-      case NodeType::obb: {
+      case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
-        const OBBNode<W>& n = bvh.obb_nodes[ref.index()];
-        UnitRays<W> unit;
-        UnitRays<W>* want = Boxes ? &unit : nullptr;
-        ChildHits<W> h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
-        if constexpr (Boxes) to_leaf_rays<Simd>(unit);
-        for (int m = h.mask; m; m &= m - 1) {
-          int i = __builtin_ctz(m);
-          f.ref[f.n] = n.child[i];
-          f.entry[f.n] = h.entry[i];
-          if constexpr (Boxes) f.frame[f.n] = as_frame(unit.leaf_ray(i));  // read only if it is a leaf
-          ++f.n;
+        visit_obb<Simd, Boxes>(bvh.obb_nodes[ref.index()], r, tfar, f);
+        break;
+      case NodeType::obb4:
+        if constexpr (W == 8) {
+          if constexpr (Count) ++counters.visits_obb;
+          visit_obb<Simd, Boxes>(bvh.obb4_nodes[ref.index()], r, tfar, f);
         }
         break;
-      }
       case NodeType::leaf: {
         if constexpr (Count) {
           ++counters.visits_leaf;

@@ -57,6 +57,9 @@ class BvhChecker {
       case NodeType::obb:
         for (NodeRef c : bvh_.obb_nodes[ref.index()].child) collect(c, out);
         return;
+      case NodeType::obb4:
+        for (NodeRef c : bvh_.obb4_nodes[ref.index()].child) collect(c, out);
+        return;
       case NodeType::empty:
         return;
     }
@@ -70,7 +73,8 @@ class BvhChecker {
     return b;
   }
 
-  void check_in_obb(NodeRef child, const OBBNode<W>& n, int i) {
+  template <int N>
+  void check_in_obb(NodeRef child, const OBBNode<N>& n, int i) {
     std::vector<SegmentRef> prims;
     collect(child, prims);
     for (SegmentRef r : prims) {
@@ -89,14 +93,35 @@ class BvhChecker {
   }
 
   bool is_inner(NodeRef r) const {
-    return r.type() == NodeType::aabb || r.type() == NodeType::obb || r.type() == NodeType::quant;
+    return r.type() == NodeType::aabb || r.type() == NodeType::obb || r.type() == NodeType::obb4 ||
+           r.type() == NodeType::quant;
   }
 
   template <class Node>
   void count_children(const Node& n) {
+    rep_.most_children = std::max(rep_.most_children, live_children(n));
+  }
+
+  template <class Node>
+  static int live_children(const Node& n) {
     int live = 0;
     for (NodeRef c : n.child) live += !c.is_empty();
-    rep_.most_children = std::max(rep_.most_children, live);
+    return live;
+  }
+
+  template <int N>
+  void walk_obb(const OBBNode<N>& n, int depth) {
+    count_children(n);
+    if (obb_ == ObbPlacement::never) fail("OBB node where the policy allows none");
+    // Inner-only nodes have all their slots' children inner (the empty ones
+    // too count against it): every slot is checked.
+    for (int i = 0; i < N; ++i) {
+      if (obb_ == ObbPlacement::inner_only && !is_inner(n.child[i]))
+        fail("OBB node with a leaf or empty child under the inner-only policy");
+      if (n.child[i].is_empty()) continue;
+      check_in_obb(n.child[i], n, i);
+      walk(n.child[i], true, Box3f{}, nullptr, i, depth + 1);
+    }
   }
 
   void walk(NodeRef ref, bool parent_obb, const Box3f& own_box, const void*, int, int depth) {
@@ -138,17 +163,15 @@ class BvhChecker {
       }
       case NodeType::obb: {
         const OBBNode<W>& n = bvh_.obb_nodes[ref.index()];
-        count_children(n);
-        if (obb_ == ObbPlacement::never) fail("OBB node where the policy allows none");
-        for (int i = 0; i < W; ++i) {
-          if (obb_ == ObbPlacement::inner_only && !is_inner(n.child[i]))
-            fail("OBB node with a leaf or empty child under the inner-only policy");
-          if (n.child[i].is_empty()) continue;
-          check_in_obb(n.child[i], n, i);
-          walk(n.child[i], true, Box3f{}, nullptr, i, depth + 1);
-        }
+        // An 8-wide hierarchy keeps the OBB nodes of up to four children as obb4.
+        if (W == 8 && live_children(n) <= 4) fail("8-wide OBB node of four children or fewer (an obb4 node's)");
+        walk_obb(n, depth);
         return;
       }
+      case NodeType::obb4:
+        if (W != 8) fail("obb4 node in a 4-wide hierarchy");
+        walk_obb(bvh_.obb4_nodes[ref.index()], depth);
+        return;
     }
   }
 };

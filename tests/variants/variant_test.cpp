@@ -86,7 +86,9 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   // Memory: categories are the arrays' allocations and sum to the total; the
   // paper's node sizes at width 4, twice the children's bytes at width 8.
   EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * (W == 4 ? 128 : 256));
-  EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448));
+  // (An 8-wide hierarchy's OBB nodes of up to four children at the 4-wide size.)
+  EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224);
+  if (W == 4) EXPECT_TRUE(b.obb4_nodes.empty());
   EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112));
   EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
@@ -111,7 +113,7 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
     if (ref.curve() == next) ++next;
   }
   EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
-  EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size());
+  EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size() + b.obb4_nodes.size());
   EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size());
 }
 
