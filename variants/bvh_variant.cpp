@@ -125,7 +125,7 @@ std::vector<VariantOption> bvh_variant_options() {
            {"\"refs\"", "\"boxes\"", "\"obbs\""}},
           {"width", "integer", "4",
            "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
-           "as Embree's BVH8 on AVX2 (256, 448 and 112 B), with 8-wide AVX node tests",
+           "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide AVX node tests",
            {"4", "8"}}};
 }
 

@@ -11,7 +11,8 @@
    primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
    same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
 4. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
-   model, θ and ray kind): reported as the smallest ratio per variant.
+   model, θ and ray kind): reported as the smallest ratio per variant, each ratio the median of
+   the pass-by-pass ratios (repetition i at each thread count, timed one after the other).
 
 All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
 embree beside every variant (config key paired_with: embree), the ratios of 1 and 2 are the
@@ -147,20 +148,35 @@ def target3(runs: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, st
     return out
 
 
-def target4(runs: pd.DataFrame) -> list[tuple[bool | None, str]]:
+def _scaling(rows: pd.DataFrame, most: int, keys: list[str]) -> pd.DataFrame:
+    """Per row of keys, MRPS at `most` threads over MRPS at 1 thread, as "ratio"."""
+    one = rows[rows["threads"] == 1].set_index(keys)["mrps"]
+    many = rows[rows["threads"] == most].set_index(keys)["mrps"]
+    return (many / one).dropna().reset_index(name="ratio")
+
+
+def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
+    """With the repetitions (`reps`), each row's ratio is the median of the pass-by-pass ratios:
+    the sweep times repetition i at every thread count one after the other, so pass i at the most
+    threads and pass i at one thread ran seconds apart, and a drift of the machine between them
+    is smaller than across the whole row. Without them, the ratio of the rows' medians."""
     threads = sorted(int(t) for t in runs["threads"].unique())
     if len(threads) < 2 or threads[0] != 1:
         return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
     most = threads[-1]
     keys = ["model", "variant", "theta", "ray_kind"]
-    one = runs[runs["threads"] == 1].set_index(keys)["mrps"]
-    many = runs[runs["threads"] == most].set_index(keys)["mrps"]
-    ratio = (many / one).dropna().reset_index(name="ratio")
+    if reps is not None and "rep" in reps.columns:
+        by_pass = _scaling(reps, most, keys + ["rep"])
+        ratio = by_pass.groupby(keys, dropna=False, sort=False)["ratio"].median().reset_index()
+        how = "pass by pass"
+    else:
+        ratio = _scaling(runs, most, keys)
+        how = "rows' medians"
     out = []
     for v, g in ratio.groupby("variant", sort=False):
         worst = g.loc[g["ratio"].idxmin()]
         theta = "" if pd.isna(worst["theta"]) else f" θ={worst['theta']:g}"
-        out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread, smallest {_times(worst['ratio'], SCALING)} "
+        out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread ({how}), smallest {_times(worst['ratio'], SCALING)} "
                                               f"({worst['model']}{theta} {worst['ray_kind']}), median "
                                               f"{g['ratio'].median():.2f}x (target {SCALING}x)"))
     return out
@@ -175,7 +191,7 @@ def report(res: Results) -> str:
         (f"2. Woop(B) ≥ {WOOP_OVER_EMBREE}x embree ({threads} threads)", target2(runs_t, res.models)),
         (f"3. Quant(Bθ) build ≤ {BUILD_PER_PRIM}x embree per primitive, peak < {BUILD_PEAK}x the structure",
          target3(res.runs, res.models)),
-        (f"4. thread scaling ≥ {SCALING}x", target4(res.runs)),
+        (f"4. thread scaling ≥ {SCALING}x", target4(res.runs, res.reps)),
     ]
     rounds = res.meta.get("rounds")
     where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \

@@ -146,3 +146,25 @@ def test_rounds_pool_their_repetitions(tmp_path):
         assert "rounds must run one config" in str(e)
     else:
         raise AssertionError("rounds with different rows were pooled")
+
+
+def test_thread_scaling_is_taken_pass_by_pass(tmp_path):
+    # woop-b's passes drift: repetition 0, 1, 2 runs at 1, 0.4, 0.7 of its speed at both thread
+    # counts alike (they are timed one after the other), and at 2 threads pass 2 is a further
+    # 0.85x, so the pass-by-pass ratios are 2, 2, 1.7 (median 2.0x) while the ratio of the rows'
+    # medians is 1.7x. Without the repetitions the rows' medians are all there is.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    woop = rows["variant"] == "woop-b"
+    assert rows.loc[woop, "rep"].max() >= 2
+    assert rows.loc[woop, "rep"].max() == 2
+    rows.loc[woop, "mrps"] *= rows.loc[woop, "rep"].map({0: 1.0, 1: 0.4, 2: 0.7})
+    rows.loc[woop & (rows["threads"] == 2) & (rows["rep"] == 2), "mrps"] *= 0.85
+    rows.to_csv(run / "results.csv", index=False)
+    res = load(run)
+    text = bench.report(res)
+    assert "woop-b: 2 threads / 1 thread (pass by pass), smallest 2.00x" in text, text
+    by_rows = bench.target4(res.runs)
+    line = next(t for _, t in by_rows if t.startswith("woop-b:"))
+    assert "(rows' medians)" in line and "smallest 1.70x" in line, line
