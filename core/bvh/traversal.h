@@ -177,7 +177,9 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
     f.n = 0;
-    switch (ref.type()) {
+    // On the type's low two bits: obb4 (5) goes with obb (1), and a
+    // reference here is never empty (4), so four cases, as before obb4.
+    switch (NodeType(ref.bits & 3u)) {
       case NodeType::aabb: {
         if constexpr (Count) ++counters.visits_aabb;
         const AABBNode<W>& n = bvh.aabb_nodes[ref.index()];
@@ -211,13 +213,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       }
       case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
-        visit_obb<Simd, Boxes>(bvh.obb_nodes[ref.index()], r, tfar, f);
-        break;
-      case NodeType::obb4:
-        if constexpr (W == 8) {
-          if constexpr (Count) ++counters.visits_obb;
-          visit_obb<Simd, Boxes>(bvh.obb4_nodes[ref.index()], r, tfar, f);
-        }
+        if (W == 8 && ref.type() == NodeType::obb4) visit_obb<Simd, Boxes>(bvh.obb4_nodes[ref.index()], r, tfar, f);
+        else visit_obb<Simd, Boxes>(bvh.obb_nodes[ref.index()], r, tfar, f);
         break;
       case NodeType::leaf: {
         if constexpr (Count) {
@@ -253,7 +250,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         }
         break;
       }
-      case NodeType::empty:
+      default:
         break;
     }
     if (f.n > 0) {
