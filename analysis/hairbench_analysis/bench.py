@@ -10,6 +10,7 @@
 3. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
    primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
    same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
+   Over several rounds, the median of the rounds' own ratios (each round builds both once).
 4. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
    model, θ and ray kind): reported as the smallest ratio per variant, each ratio the median of
    the pass-by-pass ratios (repetition i at each thread count, timed one after the other).
@@ -121,22 +122,48 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
     return out
 
 
-def target3(runs: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+def _build_per_prim(r: pd.Series) -> float:
+    """Build seconds per primitive, in µs: build_s + prim_gen_s + compress_s over `segments`."""
+    return (r["build_s"] + r["prim_gen_s"] + r["compress_s"]) / r["segments"] * 1e6
+
+
+def _pick_builds(b: pd.DataFrame, m: str) -> tuple[pd.Series, pd.Series] | None:
+    """Quant(Bθ)'s build at the smallest θ of model m and embree's, or None."""
+    q = b[(b["model"] == m) & (b["variant"] == QUANT_BT)]
+    e = b[(b["model"] == m) & (b["variant"] == EMBREE)]
+    if q.empty or e.empty:
+        return None
+    return q.loc[q["theta"].idxmin()], e.iloc[0]
+
+
+def target3(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
+    """Each round builds every structure once. With several rounds (`reps` carries `round`), the
+    ratio is the median of the rounds' own ratios, each of two builds timed in one sweep, so a
+    slow spell of the machine during one round's build of one of them decides less; the
+    per-round ratios are listed."""
     out = []
     b = builds(runs)
+    rounds = []
+    if reps is not None and "round" in reps.columns and reps["round"].nunique() > 1:
+        rounds = [builds(g) for _, g in reps.groupby("round", sort=True)]
     for m in models:
-        q = b[(b["model"] == m) & (b["variant"] == QUANT_BT)]
-        e = b[(b["model"] == m) & (b["variant"] == EMBREE)]
-        if q.empty or e.empty:
+        picked = _pick_builds(b, m)
+        if picked is None:
             out.append((None, f"{m}: needs {QUANT_BT} and embree builds"))
             continue
-        q = q.loc[q["theta"].idxmin()]
-        e = e.iloc[0]
-        per = lambda r: (r["build_s"] + r["prim_gen_s"] + r["compress_s"]) / r["segments"] * 1e6
-        ratio = per(q) / per(e)
-        line = (f"{m}: {QUANT_BT} θ={q['theta']:g} {per(q):.3f} µs per primitive ({int(q['segments'])} segments) vs "
-                f"embree {per(e):.3f} µs ({int(e['segments'])} curves), {int(q['build_threads'])} threads: "
-                f"{ratio:.2f}x (target ≤ {BUILD_PER_PRIM}x)")
+        q, e = picked
+        ratio = _build_per_prim(q) / _build_per_prim(e)
+        how = ""
+        per_round = []
+        for r in rounds:
+            if (p := _pick_builds(r, m)) is not None:
+                per_round.append(_build_per_prim(p[0]) / _build_per_prim(p[1]))
+        if per_round:
+            ratio = float(pd.Series(per_round).median())
+            how = f", median of {len(per_round)} rounds' ratios ({', '.join(f'{x:.2f}' for x in per_round)})"
+        line = (f"{m}: {QUANT_BT} θ={q['theta']:g} {_build_per_prim(q):.3f} µs per primitive ({int(q['segments'])} "
+                f"segments) vs embree {_build_per_prim(e):.3f} µs ({int(e['segments'])} curves), "
+                f"{int(q['build_threads'])} threads: {ratio:.2f}x{how} (target ≤ {BUILD_PER_PRIM}x)")
         ok = ratio <= BUILD_PER_PRIM
         if "build_peak_mem" in q and pd.notna(q["build_peak_mem"]):
             peak = q["build_peak_mem"] / q["mem_total"]
@@ -190,7 +217,7 @@ def report(res: Results) -> str:
          target1(runs_t, styled)),
         (f"2. Woop(B) ≥ {WOOP_OVER_EMBREE}x embree ({threads} threads)", target2(runs_t, res.models)),
         (f"3. Quant(Bθ) build ≤ {BUILD_PER_PRIM}x embree per primitive, peak < {BUILD_PEAK}x the structure",
-         target3(res.runs, res.models)),
+         target3(res.runs, res.models, res.reps)),
         (f"4. thread scaling ≥ {SCALING}x", target4(res.runs, res.reps)),
     ]
     rounds = res.meta.get("rounds")

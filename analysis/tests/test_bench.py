@@ -168,3 +168,24 @@ def test_thread_scaling_is_taken_pass_by_pass(tmp_path):
     by_rows = bench.target4(res.runs)
     line = next(t for _, t in by_rows if t.startswith("woop-b:"))
     assert "(rows' medians)" in line and "smallest 1.70x" in line, line
+
+
+def test_build_ratio_over_rounds_is_the_median_of_each_rounds_own(tmp_path):
+    # Three rounds; in round 1 embree's builds ran at half speed, in round 3 quant-bt's did.
+    # The rounds' own ratios are r / 2, r and 2r, and the summary takes their median, the
+    # undisturbed round's r, and lists all three.
+    import pandas as pd
+    from hairbench_analysis.results import load_rounds
+    dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2, 3)]
+    from hairbench_analysis.results import builds
+    q, e = bench._pick_builds(builds(load(dirs[0]).runs), "curly-t")
+    r = bench._build_per_prim(q) / bench._build_per_prim(e)
+    for d, slow in ((dirs[0], "embree"), (dirs[2], "quant-bt")):
+        rows = pd.read_csv(d / "results.csv")
+        for col in ("build_s", "prim_gen_s", "compress_s"):
+            rows.loc[rows["variant"] == slow, col] *= 2
+        rows.to_csv(d / "results.csv", index=False)
+    res = load_rounds(dirs)
+    line = next(t for _, t in bench.target3(res.runs, ["curly-t"], res.reps))
+    assert f"median of 3 rounds' ratios ({r / 2:.2f}, {r:.2f}, {2 * r:.2f})" in line, line
+    assert f"threads: {r:.2f}x" in line
