@@ -21,6 +21,8 @@ for n, text in enumerate(open(source), 1):
     m = re.search(r"case NodeType::(\w+):", text)
     if m:
         bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
+    elif re.search(r"^\s*default:", text):
+        bounds.append((n, "dispatch"))
     elif "if (f.n > 0) {" in text:
         bounds.append((n, "order, push, pop"))
     elif "auto prefetch_node" in text:
@@ -45,6 +47,8 @@ def demangle(symbol):
         name = re.sub(r"<[^<>]*>", "", name)
     name = re.sub(r"\(.*", "", name).split()[-1]
     return name.replace("hb::", "")
+# Functions of traversal.h that are part of the loop: split by what they call.
+LOOP_HELPERS = {"detail::visit_obb"}
 callee_of = {}
 for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
@@ -64,6 +68,9 @@ for lo, hi in ranges:
             else:
                 line_no = int(frames[k][1].rsplit(":", 1)[1].split()[0])
                 callee = demangle(frames[k - 1][0]) if k > 0 and frames[k - 1][0] else ""
+                # Through the loop's own helpers to what they call (visit_obb: the OBB node test).
+                if callee in LOOP_HELPERS:
+                    callee = demangle(frames[k - 2][0]) if k > 1 and frames[k - 2][0] else ""
                 callee_of[int(m.group(1), 16)] = (case_of(line_no), callee)
             continue
         m = re.match(r"^(\S+)\(\):$", line)

@@ -161,8 +161,9 @@ def target3(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | None = N
         if per_round:
             ratio = float(pd.Series(per_round).median())
             how = f", median of {len(per_round)} rounds' ratios ({', '.join(f'{x:.2f}' for x in per_round)})"
+        pooled = " (pooled medians)" if per_round else ""
         line = (f"{m}: {QUANT_BT} θ={q['theta']:g} {_build_per_prim(q):.3f} µs per primitive ({int(q['segments'])} "
-                f"segments) vs embree {_build_per_prim(e):.3f} µs ({int(e['segments'])} curves), "
+                f"segments) vs embree {_build_per_prim(e):.3f} µs ({int(e['segments'])} curves){pooled}, "
                 f"{int(q['build_threads'])} threads: {ratio:.2f}x{how} (target ≤ {BUILD_PER_PRIM}x)")
         ok = ratio <= BUILD_PER_PRIM
         if "build_peak_mem" in q and pd.notna(q["build_peak_mem"]):
@@ -183,10 +184,11 @@ def _scaling(rows: pd.DataFrame, most: int, keys: list[str]) -> pd.DataFrame:
 
 
 def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
-    """With the repetitions (`reps`), each row's ratio is the median of the pass-by-pass ratios:
-    the sweep times repetition i at every thread count one after the other, so pass i at the most
-    threads and pass i at one thread ran seconds apart, and a drift of the machine between them
-    is smaller than across the whole row. Without them, the ratio of the rows' medians."""
+    """Given the repetitions (`reps`, as report() does), each row's ratio is the median of the
+    pass-by-pass ratios: the sweep times repetition i at every thread count one after the other,
+    so pass i at the most threads and pass i at one thread ran seconds apart, and a drift of the
+    machine between them is smaller than across the whole row. Called without them, the ratio of
+    the rows' medians."""
     threads = sorted(int(t) for t in runs["threads"].unique())
     if len(threads) < 2 or threads[0] != 1:
         return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
@@ -222,7 +224,7 @@ def report(res: Results) -> str:
     ]
     rounds = res.meta.get("rounds")
     where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \
-            f"repetitions)" if isinstance(rounds, list) else str(res.dir)
+            f"repetitions; ratios as each target says)" if isinstance(rounds, list) else str(res.dir)
     lines = [f"# Performance targets (issue #7) on {where}", ""]
     for title, checks in sections:
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False

@@ -171,21 +171,44 @@ def test_thread_scaling_is_taken_pass_by_pass(tmp_path):
 
 
 def test_build_ratio_over_rounds_is_the_median_of_each_rounds_own(tmp_path):
-    # Three rounds; in round 1 embree's builds ran at half speed, in round 3 quant-bt's did.
-    # The rounds' own ratios are r / 2, r and 2r, and the summary takes their median, the
-    # undisturbed round's r, and lists all three.
+    # Three rounds; embree's builds ran at half speed in rounds 2 and 3, quant-bt's in round 3.
+    # The rounds' own ratios are r, r / 2 and r (median r), while the pooled medians' ratio is
+    # r / 2: the summary takes the rounds' median and lists all three.
     import pandas as pd
     from hairbench_analysis.results import load_rounds
     dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2, 3)]
     from hairbench_analysis.results import builds
     q, e = bench._pick_builds(builds(load(dirs[0]).runs), "curly-t")
     r = bench._build_per_prim(q) / bench._build_per_prim(e)
-    for d, slow in ((dirs[0], "embree"), (dirs[2], "quant-bt")):
+    for d, slow in ((dirs[1], "embree"), (dirs[2], "embree"), (dirs[2], "quant-bt")):
         rows = pd.read_csv(d / "results.csv")
         for col in ("build_s", "prim_gen_s", "compress_s"):
             rows.loc[rows["variant"] == slow, col] *= 2
         rows.to_csv(d / "results.csv", index=False)
     res = load_rounds(dirs)
     line = next(t for _, t in bench.target3(res.runs, ["curly-t"], res.reps))
-    assert f"median of 3 rounds' ratios ({r / 2:.2f}, {r:.2f}, {2 * r:.2f})" in line, line
-    assert f"threads: {r:.2f}x" in line
+    assert f"median of 3 rounds' ratios ({r:.2f}, {r / 2:.2f}, {r:.2f})" in line, line
+    assert f"threads: {r:.2f}x" in line and abs(r / 2 - r) > 0.01
+
+
+def test_thread_scaling_pairs_passes_across_rounds(tmp_path):
+    # Two rounds, each with woop-b's passes drifting as in the test above (repetitions at 1, 0.4
+    # and 0.7 of its speed at both thread counts, pass 2 at 2 threads a further 0.85x): the
+    # rounds' repetitions, numbered across rounds, still pair each 2-thread pass with the
+    # 1-thread pass timed beside it (ratios 2, 2, 1.7, 2, 2, 1.7: median 2.0x), where the rows'
+    # pooled medians say 1.70x.
+    import pandas as pd
+    from hairbench_analysis.results import load_rounds
+    dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2)]
+    for d in dirs:
+        rows = pd.read_csv(d / "results.csv")
+        woop = rows["variant"] == "woop-b"
+        assert rows.loc[woop, "rep"].max() == 2
+        rows.loc[woop, "mrps"] *= rows.loc[woop, "rep"].map({0: 1.0, 1: 0.4, 2: 0.7})
+        rows.loc[woop & (rows["threads"] == 2) & (rows["rep"] == 2), "mrps"] *= 0.85
+        rows.to_csv(d / "results.csv", index=False)
+    res = load_rounds(dirs)
+    line = next(t for _, t in bench.target4(res.runs, res.reps) if t.startswith("woop-b:"))
+    assert "(pass by pass), smallest 2.00x" in line, line
+    pooled = next(t for _, t in bench.target4(res.runs) if t.startswith("woop-b:"))
+    assert "(rows' medians), smallest 1.70x" in pooled, pooled

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <bit>
+#include <cassert>
 #include <cstdint>
 #include <memory>
 #include <new>
@@ -179,6 +180,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     f.n = 0;
     // On the type's low two bits: obb4 (5) goes with obb (1), and a
     // reference here is never empty (4), so four cases, as before obb4.
+    static_assert((unsigned(NodeType::obb4) & 3u) == unsigned(NodeType::obb) && unsigned(NodeType::empty) == 4);
+    assert(!ref.is_empty() && (W == 8 || ref.type() != NodeType::obb4));
     switch (NodeType(ref.bits & 3u)) {
       case NodeType::aabb: {
         if constexpr (Count) ++counters.visits_aabb;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iterator>
 
 #include "core/bvh/node_tests.h"
 #include "core/bvh/node_writer.h"
@@ -16,15 +17,18 @@ namespace {
 #if defined(__AVX2__)
 const NodeRef kUsed[] = {NodeRef::node(NodeType::aabb, 0), NodeRef::node(NodeType::obb, (uint64_t(1) << 60) - 1),
                          NodeRef::node(NodeType::quant, 12345), NodeRef::leaf(0, 1),
-                         NodeRef::leaf((uint64_t(1) << 56) - 1, NodeRef::kMaxLeafSize)};
+                         NodeRef::leaf((uint64_t(1) << 56) - 1, NodeRef::kMaxLeafSize),
+                         // obb4 (5) shares bit 2 with empty (4): the compare must tell them apart.
+                         NodeRef::node(NodeType::obb4, 77)};
+constexpr int kUsedCount = int(std::size(kUsed));
 
 template <int W>
 void check_live_children() {
   for (int pattern = 0; pattern < (1 << W); ++pattern)
-    for (int pick = 0; pick < 5; ++pick) {
+    for (int pick = 0; pick < kUsedCount; ++pick) {
       NodeRef child[W];
       for (int i = 0; i < W; ++i)
-        if (pattern & (1 << i)) child[i] = kUsed[(pick + i) % 5];
+        if (pattern & (1 << i)) child[i] = kUsed[(pick + i) % kUsedCount];
       EXPECT_EQ(detail::live_children(child), pattern) << "pattern " << pattern << " pick " << pick;
     }
 }

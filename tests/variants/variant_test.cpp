@@ -89,6 +89,10 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   // (An 8-wide hierarchy's OBB nodes of up to four children at the 4-wide size.)
   EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224);
   if (W == 4) EXPECT_TRUE(b.obb4_nodes.empty());
+  // Woop's OBBs sit above leaves too, so an 8-wide one of more than a few
+  // nodes has some of up to four children: the obb4 path is exercised.
+  if (W == 8 && obb == ObbPlacement::anywhere && b.obb_nodes.size() + b.obb4_nodes.size() > 8)
+    EXPECT_GT(b.obb4_nodes.size(), 0u) << c.variant << " θ " << theta;
   EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112));
   EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
