@@ -152,16 +152,14 @@ def target3(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | None = N
             out.append((None, f"{m}: needs {QUANT_BT} and embree builds"))
             continue
         q, e = picked
-        ratio = _build_per_prim(q) / _build_per_prim(e)
-        how = ""
-        per_round = []
-        for r in rounds:
-            if (p := _pick_builds(r, m)) is not None:
-                per_round.append(_build_per_prim(p[0]) / _build_per_prim(p[1]))
+        per_round = [_build_per_prim(p[0]) / _build_per_prim(p[1])
+                     for p in (_pick_builds(r, m) for r in rounds) if p is not None]
         if per_round:
             ratio = float(pd.Series(per_round).median())
+            pooled = " (pooled medians)"
             how = f", median of {len(per_round)} rounds' ratios ({', '.join(f'{x:.2f}' for x in per_round)})"
-        pooled = " (pooled medians)" if per_round else ""
+        else:
+            ratio, pooled, how = _build_per_prim(q) / _build_per_prim(e), "", ""
         line = (f"{m}: {QUANT_BT} θ={q['theta']:g} {_build_per_prim(q):.3f} µs per primitive ({int(q['segments'])} "
                 f"segments) vs embree {_build_per_prim(e):.3f} µs ({int(e['segments'])} curves){pooled}, "
                 f"{int(q['build_threads'])} threads: {ratio:.2f}x{how} (target ≤ {BUILD_PER_PRIM}x)")

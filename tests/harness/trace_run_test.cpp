@@ -51,7 +51,7 @@ TEST(TraceRun, InterleavedRepetitionsAlternateThreadCountsAfterEveryWarmup) {
   EXPECT_EQ(v.log, expected);
 }
 
-TEST(TraceRun, APairedVariantRunsRightAfterEveryPassAtItsCount) {
+TEST(TraceRun, APairedVariantRunsBesideEveryPassAtItsCountInTurns) {
   // Two variants logging into one list: each call appends (variant, counted?, thread limit).
   std::vector<std::tuple<char, bool, int>> calls;
   struct Tagged final : Variant {
