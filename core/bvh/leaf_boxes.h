@@ -128,24 +128,46 @@ namespace detail {
 inline void leaf_ray_dir(const LeafRay& l, float (&d)[3]) {
   for (int a = 0; a < 3; ++a) d[a] = 1.0f / l.rd[a];
 }
-/// The third row of an oriented box's rotation from the decoded first two:
-/// their cross product, in the operation order the SIMD test repeats lane by lane.
+/// The third row of an oriented box's rotation from the first two: their
+/// cross product, in the operation order the SIMD test repeats lane by lane.
+/// Of the stored integer rows (|entry| ≤ 127) every product and difference
+/// is an integer below 2^24, so exact.
 template <class T>
 [[gnu::always_inline]] inline void obb_third_row(const T (&r0)[3], const T (&r1)[3], T (&r2)[3]) {
   r2[0] = r0[1] * r1[2] - r0[2] * r1[1];
   r2[1] = r0[2] * r1[0] - r0[0] * r1[2];
   r2[2] = r0[0] * r1[1] - r0[1] * r1[0];
 }
-/// Segment k's rotation as traversal decodes it.
-inline void decode_obb_rotation(const uint8_t* q, unsigned n, unsigned k, float (&rot)[3][3]) {
-  for (unsigned j = 0; j < kObbRotationBytes; ++j)
-    rot[j / 3][j % 3] = float(int8_t(q[j * n + k])) * (1.0f / kObbRotationScale);
-  obb_third_row(rot[0], rot[1], rot[2]);
+/// Segment k's rotation in integer units: the two stored rows and their
+/// cross product. Row r of the rotation is row r of these times kObbRowScale[r].
+inline void obb_integer_rows(const uint8_t* q, unsigned n, unsigned k, float (&rows)[3][3]) {
+  for (unsigned j = 0; j < kObbRotationBytes; ++j) rows[j / 3][j % 3] = float(int8_t(q[j * n + k]));
+  obb_third_row(rows[0], rows[1], rows[2]);
 }
-inline float obb_bound(const uint8_t* q16, unsigned i) {
+inline constexpr float kObbRowScale[3] = {1.0f / kObbRotationScale, 1.0f / kObbRotationScale,
+                                          1.0f / (kObbRotationScale * kObbRotationScale)};
+/// A stored bound in row r's integer units: bound · kObbBoundToRow[r]
+/// (1 / (kObbBoundScale · kObbRowScale[r]), exact: 127/32 and 127²/32). So the
+/// tests take distances along the integer rows, t = (bound·κ − row·o) / (row·d),
+/// which is (bound / 32 − m·o) / (m·d) for the rotation's row m, without
+/// scaling either.
+inline constexpr float kObbBoundToRow[3] = {kObbRotationScale / kObbBoundScale, kObbRotationScale / kObbBoundScale,
+                                            kObbRotationScale * kObbRotationScale / kObbBoundScale};
+/// Segment k's rotation as the tests use it (the encoder takes its bounds along these rows).
+inline void decode_obb_rotation(const uint8_t* q, unsigned n, unsigned k, float (&rot)[3][3]) {
+  obb_integer_rows(q, n, k, rot);
+  for (int r = 0; r < 3; ++r)
+    for (int a = 0; a < 3; ++a) rot[r][a] *= kObbRowScale[r];
+}
+inline float obb_raw_bound(const uint8_t* q16, unsigned i) {
   int16_t v;
   std::memcpy(&v, q16 + 2 * i, sizeof v);
-  return float(v) * (1.0f / kObbBoundScale);
+  return float(v);
+}
+/// A row's dot product with a vector, in the order of the SIMD test's fused
+/// operations (std::fma rounds once, as vfmadd does).
+inline float row_dot(const float (&m)[3], const float (&v)[3]) {
+  return std::fma(m[2], v[2], std::fma(m[1], v[1], m[0] * v[0]));
 }
 }  // namespace detail
 
@@ -156,15 +178,15 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
   const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
-    float rot[3][3];
-    detail::decode_obb_rotation(q, n, k, rot);
+    float rows[3][3];
+    detail::obb_integer_rows(q, n, k, rows);
     float t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
-      const float(&m)[3] = rot[row];
-      const float o = (m[0] * l.o[0] + m[1] * l.o[1]) + m[2] * l.o[2];
-      const float id = 1.0f / ((m[0] * d[0] + m[1] * d[1]) + m[2] * d[2]);
-      t0[row] = (detail::obb_bound(q16, row * n + k) - o) * id;
-      t1[row] = (detail::obb_bound(q16, (3 + row) * n + k) - o) * id;
+      const float o = detail::row_dot(rows[row], l.o);
+      const float id = 1.0f / detail::row_dot(rows[row], d);
+      const float kappa = detail::kObbBoundToRow[row];
+      t0[row] = std::fma(detail::obb_raw_bound(q16, row * n + k), kappa, -o) * id;
+      t1[row] = std::fma(detail::obb_raw_bound(q16, (3 + row) * n + k), kappa, -o) * id;
     }
     float entry;
     if (detail::slab(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar, entry)) mask |= 1u << k;
@@ -183,11 +205,11 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
     auto rotation = [&](int j) {
       const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + j * n + k0));
-      return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(b)), _mm256_set1_ps(1.0f / kObbRotationScale));
+      return _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(b));
     };
     auto bound = [&](unsigned c) {
       const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q16 + 2 * (c * n + k0)));
-      return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(b)), _mm256_set1_ps(1.0f / kObbBoundScale));
+      return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(b));
     };
     __m256 rot[3][3];
     for (unsigned j = 0; j < kObbRotationBytes; ++j) rot[j / 3][j % 3] = rotation(int(j));
@@ -195,15 +217,14 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
     __m256 t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
       const __m256 m0 = rot[row][0], m1 = rot[row][1], m2 = rot[row][2];
-      const __m256 o = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, _mm256_set1_ps(l.o[0])),
-                                                   _mm256_mul_ps(m1, _mm256_set1_ps(l.o[1]))),
-                                     _mm256_mul_ps(m2, _mm256_set1_ps(l.o[2])));
-      const __m256 dd = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, _mm256_set1_ps(d[0])),
-                                                    _mm256_mul_ps(m1, _mm256_set1_ps(d[1]))),
-                                      _mm256_mul_ps(m2, _mm256_set1_ps(d[2])));
+      const __m256 o = _mm256_fmadd_ps(m2, _mm256_set1_ps(l.o[2]),
+                                       _mm256_fmadd_ps(m1, _mm256_set1_ps(l.o[1]), _mm256_mul_ps(m0, _mm256_set1_ps(l.o[0]))));
+      const __m256 dd = _mm256_fmadd_ps(m2, _mm256_set1_ps(d[2]),
+                                        _mm256_fmadd_ps(m1, _mm256_set1_ps(d[1]), _mm256_mul_ps(m0, _mm256_set1_ps(d[0]))));
       const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), dd);
-      t0[row] = _mm256_mul_ps(_mm256_sub_ps(bound(unsigned(row)), o), id);
-      t1[row] = _mm256_mul_ps(_mm256_sub_ps(bound(unsigned(3 + row)), o), id);
+      const __m256 kappa = _mm256_set1_ps(detail::kObbBoundToRow[row]);
+      t0[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(row)), kappa, o), id);
+      t1[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(3 + row)), kappa, o), id);
     }
     mask |= detail::slab8(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar) << k0;
   }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/bvh/nodes.h"
@@ -13,6 +14,9 @@
 
 #if defined(__AVX2__)
 #include <immintrin.h>
+#if !defined(__FMA__)
+#error "the AVX2 kernels use fused multiply-adds: build with -march=x86-64-v3 (HAIRBENCH_ISA) or add -mfma"
+#endif
 #endif
 
 namespace hb {
@@ -172,11 +176,12 @@ ChildHits<W> intersect_children_scalar(const OBBNode<W>& n, const RayPrecomp& r,
   const Vec3f o = r.ray.org, d = r.ray.dir;
   for (int i = 0; i < W; ++i) {
     if (n.child[i].is_empty()) continue;
-    // o' = M·o + T, d' = M·d.
+    // o' = M·o + T, d' = M·d, in the SIMD tests' fused operations (std::fma
+    // rounds once, as vfmadd does).
     float oo[3], idd[3];
     for (int k = 0; k < 3; ++k) {
-      oo[k] = n.m[k][0][i] * o.x + n.m[k][1][i] * o.y + n.m[k][2][i] * o.z + n.m[k][3][i];
-      idd[k] = 1.0f / (n.m[k][0][i] * d.x + n.m[k][1][i] * d.y + n.m[k][2][i] * d.z);
+      oo[k] = std::fma(n.m[k][2][i], o.z, std::fma(n.m[k][1][i], o.y, std::fma(n.m[k][0][i], o.x, n.m[k][3][i])));
+      idd[k] = 1.0f / std::fma(n.m[k][2][i], d.z, std::fma(n.m[k][1][i], d.y, n.m[k][0][i] * d.x));
       if (unit) unit->o[k][i] = oo[k], unit->inv_dir[k][i] = idd[k];
     }
     if (detail::slab(-oo[0] * idd[0], (1.0f - oo[0]) * idd[0], -oo[1] * idd[1], (1.0f - oo[1]) * idd[1],
@@ -285,9 +290,8 @@ template <int W>
   __m128 t0[3], t1[3];
   for (int k = 0; k < 3; ++k) {
     __m128 m0 = _mm_load_ps(n.m[k][0]), m1 = _mm_load_ps(n.m[k][1]), m2 = _mm_load_ps(n.m[k][2]);
-    __m128 oo = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, ox), _mm_mul_ps(m1, oy)), _mm_mul_ps(m2, oz)),
-                           _mm_load_ps(n.m[k][3]));
-    __m128 idd = _mm_div_ps(one, _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, dx), _mm_mul_ps(m1, dy)), _mm_mul_ps(m2, dz)));
+    __m128 oo = _mm_fmadd_ps(m2, oz, _mm_fmadd_ps(m1, oy, _mm_fmadd_ps(m0, ox, _mm_load_ps(n.m[k][3]))));
+    __m128 idd = _mm_div_ps(one, _mm_fmadd_ps(m2, dz, _mm_fmadd_ps(m1, dy, _mm_mul_ps(m0, dx))));
     if (unit) _mm_store_ps(unit->o[k], oo), _mm_store_ps(unit->inv_dir[k], idd);
     t0[k] = _mm_mul_ps(_mm_xor_ps(oo, sign), idd);
     t1[k] = _mm_mul_ps(_mm_sub_ps(one, oo), idd);
@@ -306,11 +310,8 @@ template <int W>
   __m256 t0[3], t1[3];
   for (int k = 0; k < 3; ++k) {
     const __m256 m0 = _mm256_load_ps(n.m[k][0]), m1 = _mm256_load_ps(n.m[k][1]), m2 = _mm256_load_ps(n.m[k][2]);
-    const __m256 oo = _mm256_add_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, ox), _mm256_mul_ps(m1, oy)), _mm256_mul_ps(m2, oz)),
-        _mm256_load_ps(n.m[k][3]));
-    const __m256 idd = _mm256_div_ps(
-        one, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m0, dx), _mm256_mul_ps(m1, dy)), _mm256_mul_ps(m2, dz)));
+    const __m256 oo = _mm256_fmadd_ps(m2, oz, _mm256_fmadd_ps(m1, oy, _mm256_fmadd_ps(m0, ox, _mm256_load_ps(n.m[k][3]))));
+    const __m256 idd = _mm256_div_ps(one, _mm256_fmadd_ps(m2, dz, _mm256_fmadd_ps(m1, dy, _mm256_mul_ps(m0, dx))));
     if (unit) _mm256_store_ps(unit->o[k], oo), _mm256_store_ps(unit->inv_dir[k], idd);
     t0[k] = _mm256_mul_ps(_mm256_xor_ps(oo, sign), idd);
     t1[k] = _mm256_mul_ps(_mm256_sub_ps(one, oo), idd);
