@@ -10,7 +10,9 @@
 // is what makes B and B_θ variants return identical hits.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "core/curve/bezier.h"
@@ -39,9 +41,13 @@ inline constexpr PieceWeights kPieceWeights{};
 /// transformed once per curve, then every piece end point is evaluated here.
 struct RayCurve {
   alignas(16) float x[4], y[4], z[4], w[4];
+  /// w0·p0 + w1·p1 + w2·p2 + w3·p3 per coordinate, left to right in fused
+  /// multiply-adds (std::fma rounds once, as the SIMD kernel's vfmadd does).
   Vec4f eval(const BezierWeights& b) const {
-    return {b.w0 * x[0] + b.w1 * x[1] + b.w2 * x[2] + b.w3 * x[3], b.w0 * y[0] + b.w1 * y[1] + b.w2 * y[2] + b.w3 * y[3],
-            b.w0 * z[0] + b.w1 * z[1] + b.w2 * z[2] + b.w3 * z[3], b.w0 * w[0] + b.w1 * w[1] + b.w2 * w[2] + b.w3 * w[3]};
+    auto one = [&](const float (&p)[4]) {
+      return std::fma(b.w3, p[3], std::fma(b.w2, p[2], std::fma(b.w1, p[1], b.w0 * p[0])));
+    };
+    return {one(x), one(y), one(z), one(w)};
   }
 };
 
@@ -82,14 +88,15 @@ inline RayCurve to_ray_space_scalar(const RayPrecomp& r, const Curve& c) {
 inline bool intersect_piece(const RayPrecomp& r, Vec4f a, Vec4f b, uint32_t curve, float u0, float du,
                             Hit& hit) {
   // Closest approach of the piece's 2D projection to the ray (the origin).
+  // (Sums of products in fused multiply-adds, as the SIMD kernel.)
   float ex = b.x - a.x, ey = b.y - a.y;
-  float len2 = ex * ex + ey * ey;
-  float v = len2 > 0.0f ? -(a.x * ex + a.y * ey) / len2 : 0.0f;
+  float len2 = std::fma(ey, ey, ex * ex);
+  float v = len2 > 0.0f ? -std::fma(a.y, ey, a.x * ex) / len2 : 0.0f;
   v = std::clamp(v, 0.0f, 1.0f);
   // Point on the piece's centre line and its interpolated radius.
-  float px = a.x + v * ex, py = a.y + v * ey, pz = a.z + v * (b.z - a.z);
-  float radius = a.w + v * (b.w - a.w);
-  if (px * px + py * py > radius * radius) return false;
+  float px = std::fma(v, ex, a.x), py = std::fma(v, ey, a.y), pz = std::fma(v, b.z - a.z, a.z);
+  float radius = std::fma(v, b.w - a.w, a.w);
+  if (std::fma(py, py, px * px) > radius * radius) return false;
   float t = pz * r.inv_dir_len;
   if (!(t >= r.ray.tnear && t <= r.ray.tfar) || !closer(t, curve, hit)) return false;
   hit.t = t;

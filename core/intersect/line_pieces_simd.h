@@ -36,12 +36,13 @@ struct PieceWeightsSoA {
 inline constexpr PieceWeightsSoA kPieceWeightsSoA{};
 
 namespace detail {
-/// w0·p[0] + w1·p[1] + w2·p[2] + w3·p[3], left to right as RayCurve::eval.
+/// w0·p[0] + w1·p[1] + w2·p[2] + w3·p[3], left to right in fused
+/// multiply-adds as RayCurve::eval.
 inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) {
   __m256 s = _mm256_mul_ps(w0, _mm256_set1_ps(p[0]));
-  s = _mm256_add_ps(s, _mm256_mul_ps(w1, _mm256_set1_ps(p[1])));
-  s = _mm256_add_ps(s, _mm256_mul_ps(w2, _mm256_set1_ps(p[2])));
-  return _mm256_add_ps(s, _mm256_mul_ps(w3, _mm256_set1_ps(p[3])));
+  s = _mm256_fmadd_ps(w1, _mm256_set1_ps(p[1]), s);
+  s = _mm256_fmadd_ps(w2, _mm256_set1_ps(p[2]), s);
+  return _mm256_fmadd_ps(w3, _mm256_set1_ps(p[3]), s);
 }
 }  // namespace detail
 
@@ -71,17 +72,17 @@ inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) 
 
     // intersect_piece, lane by lane.
     __m256 ex = _mm256_sub_ps(bx, ax), ey = _mm256_sub_ps(by, ay);
-    __m256 len2 = _mm256_add_ps(_mm256_mul_ps(ex, ex), _mm256_mul_ps(ey, ey));
-    __m256 dotp = _mm256_add_ps(_mm256_mul_ps(ax, ex), _mm256_mul_ps(ay, ey));
+    __m256 len2 = _mm256_fmadd_ps(ey, ey, _mm256_mul_ps(ex, ex));
+    __m256 dotp = _mm256_fmadd_ps(ay, ey, _mm256_mul_ps(ax, ex));
     __m256 v = _mm256_div_ps(_mm256_xor_ps(dotp, sign), len2);
     v = _mm256_blendv_ps(zero, v, _mm256_cmp_ps(len2, zero, _CMP_GT_OQ));
     // std::clamp(v, 0, 1): v < 0 ? 0 : (1 < v ? 1 : v), NaN kept.
     v = _mm256_blendv_ps(v, zero, _mm256_cmp_ps(v, zero, _CMP_LT_OQ));
     v = _mm256_blendv_ps(v, one, _mm256_cmp_ps(one, v, _CMP_LT_OQ));
-    __m256 px = _mm256_add_ps(ax, _mm256_mul_ps(v, ex)), py = _mm256_add_ps(ay, _mm256_mul_ps(v, ey));
-    __m256 pz = _mm256_add_ps(az, _mm256_mul_ps(v, _mm256_sub_ps(bz, az)));
-    __m256 radius = _mm256_add_ps(aw, _mm256_mul_ps(v, _mm256_sub_ps(bw, aw)));
-    __m256 d2 = _mm256_add_ps(_mm256_mul_ps(px, px), _mm256_mul_ps(py, py));
+    __m256 px = _mm256_fmadd_ps(v, ex, ax), py = _mm256_fmadd_ps(v, ey, ay);
+    __m256 pz = _mm256_fmadd_ps(v, _mm256_sub_ps(bz, az), az);
+    __m256 radius = _mm256_fmadd_ps(v, _mm256_sub_ps(bw, aw), aw);
+    __m256 d2 = _mm256_fmadd_ps(py, py, _mm256_mul_ps(px, px));
     __m256 inside = _mm256_cmp_ps(d2, _mm256_mul_ps(radius, radius), _CMP_NGT_UQ);  // !(d2 > r²), as scalar
     __m256 t = _mm256_mul_ps(pz, _mm256_set1_ps(r.inv_dir_len));
     __m256 ok = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(r.ray.tnear), _CMP_GE_OQ),
