@@ -256,8 +256,23 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       default:
         break;
     }
+    // Nearest child next; the others pushed far to near (ties in child
+    // order). One or two children, the most common cases, without the sort.
+    if (f.n == 1) {
+      ref = f.ref[0];
+      if (needs_frame(ref)) frame = f.frame[0];
+      continue;
+    }
+    if (f.n == 2) {
+      const int near = f.entry[1] < f.entry[0] ? 1 : 0, far = 1 - near;
+      prefetch_node(f.ref[far]);
+      if (needs_frame(f.ref[far])) frames.put(sp, f.frame[far]);
+      stack.put(sp++, {f.ref[far], f.entry[far]});
+      ref = f.ref[near];
+      if (needs_frame(ref)) frame = f.frame[near];
+      continue;
+    }
     if (f.n > 0) {
-      // Nearest child next; the others pushed far to near.
       int order[W];
       for (int i = 0; i < W; ++i) order[i] = i;
       for (int i = 1; i < f.n; ++i)
