@@ -18,7 +18,8 @@
 All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
 embree beside every variant (config key paired_with: embree), the ratios of 1 and 2 are the
 medians of the pass-by-pass ratios to embree's pass beside each, and the best configuration is
-chosen by them. Writes bench.md.
+chosen by them. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose
+and embree's, with their counters per ray (per_ray).
 """
 from __future__ import annotations
 
@@ -84,24 +85,36 @@ def _verdict(ok: bool | None) -> str:
     return "CANNOT JUDGE" if ok is None else ("PASS" if ok else "FAIL")
 
 
+def _best_quant(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[pd.Series, float, str] | None:
+    """Target 1's choice: the Quant(Bθ) row (any θ and configuration) within embree's memory with
+    the best ratio to embree, or None when no θ fits."""
+    q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
+    fits = q[q["mem_total"] <= e["mem_total"]]
+    return None if fits.empty else _best_over_embree(fits, e)
+
+
+def _best_woop(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[pd.Series, float, str]:
+    """Target 2's choice: the Woop(B) row (any configuration) with the best ratio to embree."""
+    return _best_over_embree(_mrps(runs_t, m, WOOP_B, kind, by="base_variant"), e)
+
+
 def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
     out = []
     for m in models:
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
+                best = _best_quant(runs_t, m, kind, e)
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
-            fits = q[q["mem_total"] <= e["mem_total"]]
-            if fits.empty:
+            if best is None:
                 out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's {e['mem_total'] / 1e6:.2f} MB"))
                 continue
-            best, r, against = _best_over_embree(fits, e)
+            q, r, against = best
             out.append((r >= QUANT_OVER_EMBREE,
-                        f"{m} {kind}: {_name(best)} θ={best['theta']:g} {best['mrps']:.2f} MRPS "
-                        f"({best['mem_total'] / 1e6:.2f} MB) vs {against} "
+                        f"{m} {kind}: {_name(q)} θ={q['theta']:g} {q['mrps']:.2f} MRPS "
+                        f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
                         f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
     return out
 
@@ -112,14 +125,46 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                ws = _mrps(runs_t, m, WOOP_B, kind, by="base_variant")
+                w, r, against = _best_woop(runs_t, m, kind, e)
             except Missing as err:
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
-            w, r, against = _best_over_embree(ws, e)
             out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} MRPS vs {against}: "
                                               f"{_times(r, WOOP_OVER_EMBREE)} (target {WOOP_OVER_EMBREE}x)"))
     return out
+
+
+PER_RAY = [("AABB", "visits_aabb"), ("quant.", "visits_quant"), ("OBB", "visits_obb"), ("leaves", "visits_leaf"),
+           ("segments reached", "segment_tests"), ("curves loaded", "segment_loads"), ("pieces", "piece_tests")]
+
+
+def per_ray(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
+    """What limits targets 1 and 2, as a markdown table: for each model and ray kind the rows the
+    two targets chose and embree's, with memory, MRPS, the ratio to embree and the counters per
+    ray (nodes visited by type, leaves, segments reached, curves loaded, pieces tested; embree
+    counts none)."""
+    head = "| model, rays | configuration | memory | MRPS | vs embree | " + " | ".join(n for n, _ in PER_RAY) + " |"
+    lines = [head, "|" + "---|" * 2 + "---:|" * (3 + len(PER_RAY))]
+    for m in models:
+        for kind in RAY_KINDS:
+            try:
+                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
+                chosen = [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
+            except Missing:
+                continue
+            where = f"{m} {kind}"
+            for title, best in chosen:
+                if best is None:
+                    continue
+                row, r, _ = best
+                theta = "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
+                counts = " | ".join(f"{row[c] / row['rays']:.1f}" for _, c in PER_RAY)
+                lines.append(f"| {where} | {title}: {_name(row)}{theta} | {row['mem_total'] / 1e6:.1f} MB | "
+                             f"{row['mrps']:.2f} | {r:.2f}x | {counts} |")
+                where = ""
+            lines.append(f"| {where} | embree | {e['mem_total'] / 1e6:.1f} MB | {e['mrps']:.2f} | 1 | "
+                         + " | ".join("" for _ in PER_RAY) + " |")
+    return lines
 
 
 def _build_per_prim(r: pd.Series) -> float:
@@ -229,6 +274,10 @@ def report(res: Results) -> str:
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
         lines += [f"## {_verdict(overall)}: {title}", ""]
         lines += [f"- **{_verdict(ok)}**: {text}" for ok, (_, text) in zip(oks, checks)] + [""]
+    lines += ["## Per ray: the rows targets 1 and 2 chose, and embree's", "",
+              f"{threads} threads; MRPS the rows' medians, the ratio as targets 1 and 2 take it; "
+              "counters per ray (nodes visited by type, leaves, segments reached, curves loaded, pieces).", ""]
+    lines += per_ray(runs_t, res.models) + [""]
     return "\n".join(lines)
 
 

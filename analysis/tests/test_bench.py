@@ -212,3 +212,20 @@ def test_thread_scaling_pairs_passes_across_rounds(tmp_path):
     assert "(pass by pass), smallest 2.00x" in line, line
     pooled = next(t for _, t in bench.target4(res.runs) if t.startswith("woop-b:"))
     assert "(rows' medians), smallest 1.70x" in pooled, pooled
+
+
+def test_per_ray_table_shows_the_chosen_rows_with_their_counters_per_ray(tmp_path):
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    text = bench.report(load(run))
+    table = text[text.index("## Per ray"):].splitlines()
+    woop = next(line for line in table if line.startswith("| curly-t coherent | Woop(B): woop-b |"))
+    cells = [c.strip() for c in woop.strip("|").split("|")]
+    assert cells[3:5] == ["9.00", "0.75x"], woop  # target 2's row and ratio
+    rows = pd.read_csv(run / "results.csv")
+    w = rows[(rows["model"] == "curly-t") & (rows["variant"] == "woop-b") & (rows["ray_kind"] == "coherent")].iloc[0]
+    assert cells[5:] == [f"{w[c] / w['rays']:.1f}" for _, c in bench.PER_RAY], woop
+    # The next line is target 1's Quant(Bθ) row (θ 0.06, 1.25x), then embree's.
+    i = table.index(woop)
+    assert "Quant(Bθ): quant-bt θ=0.06" in table[i + 1] and "| 1.25x |" in table[i + 1], table[i + 1]
+    assert table[i + 2].startswith("|  | embree | 90.0 MB | 12.00 | 1 |"), table[i + 2]
