@@ -23,7 +23,7 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
     elif re.search(r"^\s*default:", text):
         bounds.append((n, "dispatch"))
-    elif "// Nearest child next" in text:
+    elif "// Nearest child next" in text or "auto push = " in text:
         bounds.append((n, "order, push, pop"))
     elif "auto prefetch_node" in text:
         bounds.append((n, "push: prefetch"))

@@ -175,6 +175,16 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   // The frame of `ref`, if it needs one: the root's box, or the ray in it.
   ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray(r, bvh.root_box)) : as_frame(bvh.root_box);
   Found<W> f;
+  // Found child c pushed (its lines asked for at once), or visited next.
+  auto push = [&](int c) __attribute__((always_inline)) {
+    prefetch_node(f.ref[c]);
+    if (needs_frame(f.ref[c])) frames.put(sp, f.frame[c]);
+    stack.put(sp++, {f.ref[c], f.entry[c]});
+  };
+  auto go_to = [&](int c) __attribute__((always_inline)) {
+    ref = f.ref[c];
+    if (needs_frame(ref)) frame = f.frame[c];
+  };
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
     f.n = 0;
@@ -259,17 +269,13 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     // Nearest child next; the others pushed far to near (ties in child
     // order). One or two children, the most common cases, without the sort.
     if (f.n == 1) {
-      ref = f.ref[0];
-      if (needs_frame(ref)) frame = f.frame[0];
+      go_to(0);
       continue;
     }
     if (f.n == 2) {
-      const int near = f.entry[1] < f.entry[0] ? 1 : 0, far = 1 - near;
-      prefetch_node(f.ref[far]);
-      if (needs_frame(f.ref[far])) frames.put(sp, f.frame[far]);
-      stack.put(sp++, {f.ref[far], f.entry[far]});
-      ref = f.ref[near];
-      if (needs_frame(ref)) frame = f.frame[near];
+      const int near = f.entry[1] < f.entry[0] ? 1 : 0;
+      push(1 - near);
+      go_to(near);
       continue;
     }
     if (f.n > 0) {
@@ -277,14 +283,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       for (int i = 0; i < W; ++i) order[i] = i;
       for (int i = 1; i < f.n; ++i)
         for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
-      for (int i = f.n - 1; i > 0; --i) {
-        const int c = order[i];
-        prefetch_node(f.ref[c]);
-        if (needs_frame(f.ref[c])) frames.put(sp, f.frame[c]);
-        stack.put(sp++, {f.ref[c], f.entry[c]});
-      }
-      ref = f.ref[order[0]];
-      if (needs_frame(ref)) frame = f.frame[order[0]];
+      for (int i = f.n - 1; i > 0; --i) push(order[i]);
+      go_to(order[0]);
       continue;
     }
     // Pop the next node the ray can still reach before its closest hit.
