@@ -216,11 +216,13 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
     detail::obb_third_row(rot[0], rot[1], rot[2]);
     __m256 t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
-      const __m256 m0 = rot[row][0], m1 = rot[row][1], m2 = rot[row][2];
-      const __m256 o = _mm256_fmadd_ps(m2, _mm256_set1_ps(l.o[2]),
-                                       _mm256_fmadd_ps(m1, _mm256_set1_ps(l.o[1]), _mm256_mul_ps(m0, _mm256_set1_ps(l.o[0]))));
-      const __m256 dd = _mm256_fmadd_ps(m2, _mm256_set1_ps(d[2]),
-                                        _mm256_fmadd_ps(m1, _mm256_set1_ps(d[1]), _mm256_mul_ps(m0, _mm256_set1_ps(d[0]))));
+      // detail::row_dot, lane by lane.
+      auto row_dot = [&](const float (&v)[3]) {
+        return _mm256_fmadd_ps(rot[row][2], _mm256_set1_ps(v[2]),
+                               _mm256_fmadd_ps(rot[row][1], _mm256_set1_ps(v[1]),
+                                               _mm256_mul_ps(rot[row][0], _mm256_set1_ps(v[0]))));
+      };
+      const __m256 o = row_dot(l.o), dd = row_dot(d);
       const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), dd);
       const __m256 kappa = _mm256_set1_ps(detail::kObbBoundToRow[row]);
       t0[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(row)), kappa, o), id);
