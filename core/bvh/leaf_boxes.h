@@ -49,34 +49,40 @@ inline Vec3f unit_scale(const Box3f& b) {
   return {1.0f / std::max(ext.x, floor), 1.0f / std::max(ext.y, floor), 1.0f / std::max(ext.z, floor)};
 }
 
-/// The grid coordinate of unit coordinate u, and the inverse grid direction of
-/// an inverse unit direction.
+/// The grid coordinate of unit coordinate u, and the grid direction of a
+/// unit direction or the inverse grid direction of an inverse unit direction.
 inline float grid_coord(float u) { return u * kLeafGridScale + kLeafGridOffset; }
+inline float grid_dir(float unit_dir) { return unit_dir * kLeafGridScale; }
 inline float grid_inv_dir(float inv_unit_dir) { return inv_unit_dir * (1.0f / kLeafGridScale); }
 
-/// The leaf ray of an axis-aligned frame: the world box `b` the parent tests.
+/// The leaf ray of an axis-aligned frame, the world box `b` the parent tests,
+/// for leaves of layout Leaf (LeafRay: the inverse direction for axis-aligned
+/// boxes, the direction for oriented ones).
+template <LeafLayout Leaf>
 inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
   const Vec3f s = unit_scale(b);
   LeafRay l;
   for (int a = 0; a < 3; ++a) {
     l.o[a] = grid_coord((r.ray.org[a] - b.lower[a]) * s[a]);
-    l.rd[a] = grid_inv_dir(r.inv_dir[a] / s[a]);
+    l.d[a] = Leaf == LeafLayout::obbs ? grid_dir(r.ray.dir[a] * s[a]) : grid_inv_dir(r.inv_dir[a] / s[a]);
   }
   return l;
 }
 
-/// The leaf rays of an OBB node's W children in place of the rays in their
-/// unit boxes (lane by lane as grid_coord and grid_inv_dir); lane i then
-/// reads as UnitRays::leaf_ray(i).
-template <bool Simd, int W>
+/// The leaf rays of an OBB node's W children, from the rays in their unit
+/// boxes, in place (lane by lane as grid_coord and grid_dir or grid_inv_dir);
+/// lane i then reads as leaf_ray<Leaf>(u, i).
+template <bool Simd, LeafLayout Leaf, int W>
 [[gnu::always_inline]] inline void to_leaf_rays(UnitRays<W>& u) {
+  constexpr bool oriented = Leaf == LeafLayout::obbs;
+  float(&d)[3][W] = oriented ? u.dir : u.inv_dir;
+  constexpr float dscale = oriented ? kLeafGridScale : 1.0f / kLeafGridScale;
 #if defined(__AVX2__)
   if constexpr (Simd && W == 8) {
     for (int a = 0; a < 3; ++a) {
-      const __m256 o = _mm256_load_ps(u.o[a]), id = _mm256_load_ps(u.inv_dir[a]);
-      _mm256_store_ps(u.o[a], _mm256_add_ps(_mm256_mul_ps(o, _mm256_set1_ps(kLeafGridScale)),
+      _mm256_store_ps(u.o[a], _mm256_add_ps(_mm256_mul_ps(_mm256_load_ps(u.o[a]), _mm256_set1_ps(kLeafGridScale)),
                                             _mm256_set1_ps(kLeafGridOffset)));
-      _mm256_store_ps(u.inv_dir[a], _mm256_mul_ps(id, _mm256_set1_ps(1.0f / kLeafGridScale)));
+      _mm256_store_ps(d[a], _mm256_mul_ps(_mm256_load_ps(d[a]), _mm256_set1_ps(dscale)));
     }
     return;
   }
@@ -84,15 +90,21 @@ template <bool Simd, int W>
 #if defined(__SSE2__)
   if constexpr (Simd && W == 4) {
     for (int a = 0; a < 3; ++a) {
-      const __m128 o = _mm_load_ps(u.o[a]), id = _mm_load_ps(u.inv_dir[a]);
-      _mm_store_ps(u.o[a], _mm_add_ps(_mm_mul_ps(o, _mm_set1_ps(kLeafGridScale)), _mm_set1_ps(kLeafGridOffset)));
-      _mm_store_ps(u.inv_dir[a], _mm_mul_ps(id, _mm_set1_ps(1.0f / kLeafGridScale)));
+      _mm_store_ps(u.o[a], _mm_add_ps(_mm_mul_ps(_mm_load_ps(u.o[a]), _mm_set1_ps(kLeafGridScale)),
+                                      _mm_set1_ps(kLeafGridOffset)));
+      _mm_store_ps(d[a], _mm_mul_ps(_mm_load_ps(d[a]), _mm_set1_ps(dscale)));
     }
     return;
   }
 #endif
   for (int a = 0; a < 3; ++a)
-    for (int i = 0; i < W; ++i) u.o[a][i] = grid_coord(u.o[a][i]), u.inv_dir[a][i] = grid_inv_dir(u.inv_dir[a][i]);
+    for (int i = 0; i < W; ++i)
+      u.o[a][i] = grid_coord(u.o[a][i]), d[a][i] = oriented ? grid_dir(d[a][i]) : grid_inv_dir(d[a][i]);
+}
+template <LeafLayout Leaf, int W>
+[[gnu::always_inline]] inline LeafRay leaf_ray(const UnitRays<W>& u, int i) {
+  const float(&d)[3][W] = Leaf == LeafLayout::obbs ? u.dir : u.inv_dir;
+  return {{u.o[0][i], u.o[1][i], u.o[2][i]}, {d[0][i], d[1][i], d[2][i]}};
 }
 
 /// Codes of segments refs[0 … n) in the frame `f` (an OBB; an AABB is one
@@ -116,7 +128,7 @@ void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentR
 inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
-    auto t = [&](int c, int a) { return (float(q[c * n + k]) - l.o[a]) * l.rd[a]; };
+    auto t = [&](int c, int a) { return (float(q[c * n + k]) - l.o[a]) * l.d[a]; };
     float entry;
     if (detail::slab(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar, entry)) mask |= 1u << k;
   }
@@ -124,10 +136,6 @@ inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 }
 
 namespace detail {
-/// The ray's direction in the leaf's grid, from the inverse the frame keeps.
-inline void leaf_ray_dir(const LeafRay& l, float (&d)[3]) {
-  for (int a = 0; a < 3; ++a) d[a] = 1.0f / l.rd[a];
-}
 /// The third row of an oriented box's rotation from the first two: their
 /// cross product, in the operation order the SIMD test repeats lane by lane.
 /// Of the stored integer rows (|entry| ≤ 127) every product and difference
@@ -173,8 +181,6 @@ inline float row_dot(const float (&m)[3], const float (&v)[3]) {
 
 /// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 18·n codes.
 inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
-  float d[3];
-  detail::leaf_ray_dir(l, d);
   const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
@@ -183,7 +189,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
     float t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
       const float o = detail::row_dot(rows[row], l.o);
-      const float id = 1.0f / detail::row_dot(rows[row], d);
+      const float id = 1.0f / detail::row_dot(rows[row], l.d);
       const float kappa = detail::kObbBoundToRow[row];
       t0[row] = std::fma(detail::obb_raw_bound(q16, row * n + k), kappa, -o) * id;
       t1[row] = std::fma(detail::obb_raw_bound(q16, (3 + row) * n + k), kappa, -o) * id;
@@ -198,8 +204,6 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 /// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
 [[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
                                                      float tfar) {
-  float d[3];
-  detail::leaf_ray_dir(l, d);
   const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
@@ -222,7 +226,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
                                _mm256_fmadd_ps(rot[row][1], _mm256_set1_ps(v[1]),
                                                _mm256_mul_ps(rot[row][0], _mm256_set1_ps(v[0]))));
       };
-      const __m256 o = row_dot(l.o), dd = row_dot(d);
+      const __m256 o = row_dot(l.o), dd = row_dot(l.d);
       const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), dd);
       const __m256 kappa = _mm256_set1_ps(detail::kObbBoundToRow[row]);
       t0[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(row)), kappa, o), id);
@@ -242,7 +246,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
     auto t = [&](int c, int a) {
       const __m128i codes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + c * n + k0));
       const __m256 v = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(codes));
-      return _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(l.o[a])), _mm256_set1_ps(l.rd[a]));
+      return _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(l.o[a])), _mm256_set1_ps(l.d[a]));
     };
     mask |= detail::slab8(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar) << k0;
   }

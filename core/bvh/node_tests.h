@@ -28,21 +28,24 @@ struct ChildHits {
   alignas(4 * W) float entry[W];
 };
 
-/// A ray in a boxed leaf's grid coordinates (leaf_boxes.h): o[a] + t / rd[a]
-/// along axis a, with the ray's own t (the frame maps are affine).
+/// A ray in a boxed leaf's grid coordinates (leaf_boxes.h), with the ray's
+/// own t (the frame maps are affine): origin o and, per axis, what the leaf's
+/// test takes: for axis-aligned boxes the inverse direction (slabs,
+/// (g − o[a])·d[a]), for oriented boxes the direction itself (dotted with
+/// their rows), so that neither divides again.
 struct LeafRay {
   float o[3];
-  float rd[3];
+  float d[3];
 };
 
-/// The ray in each of an OBB node's W child unit boxes: origin o' = M·o + T
-/// and inverse direction 1 / (M·d), lane i for child i. Boxed leaves
+/// The ray in each of an OBB node's W child unit boxes: origin o' = M·o + T,
+/// direction M·d and its inverse, lane i for child i. Boxed leaves
 /// (leaf_boxes.h) take it, in their grid, as their frame.
 template <int W>
 struct UnitRays {
   alignas(4 * W) float o[3][W];
+  alignas(4 * W) float dir[3][W];
   alignas(4 * W) float inv_dir[3][W];
-  LeafRay leaf_ray(int i) const { return {{o[0][i], o[1][i], o[2][i]}, {inv_dir[0][i], inv_dir[1][i], inv_dir[2][i]}}; }
 };
 using UnitRays4 = UnitRays<4>;
 
@@ -181,8 +184,9 @@ ChildHits<W> intersect_children_scalar(const OBBNode<W>& n, const RayPrecomp& r,
     float oo[3], idd[3];
     for (int k = 0; k < 3; ++k) {
       oo[k] = std::fma(n.m[k][2][i], o.z, std::fma(n.m[k][1][i], o.y, std::fma(n.m[k][0][i], o.x, n.m[k][3][i])));
-      idd[k] = 1.0f / std::fma(n.m[k][2][i], d.z, std::fma(n.m[k][1][i], d.y, n.m[k][0][i] * d.x));
-      if (unit) unit->o[k][i] = oo[k], unit->inv_dir[k][i] = idd[k];
+      const float dd = std::fma(n.m[k][2][i], d.z, std::fma(n.m[k][1][i], d.y, n.m[k][0][i] * d.x));
+      idd[k] = 1.0f / dd;
+      if (unit) unit->o[k][i] = oo[k], unit->dir[k][i] = dd, unit->inv_dir[k][i] = idd[k];
     }
     if (detail::slab(-oo[0] * idd[0], (1.0f - oo[0]) * idd[0], -oo[1] * idd[1], (1.0f - oo[1]) * idd[1],
                      -oo[2] * idd[2], (1.0f - oo[2]) * idd[2], r.ray.tnear, tfar, h.entry[i]))
@@ -291,8 +295,9 @@ template <int W>
   for (int k = 0; k < 3; ++k) {
     __m128 m0 = _mm_load_ps(n.m[k][0]), m1 = _mm_load_ps(n.m[k][1]), m2 = _mm_load_ps(n.m[k][2]);
     __m128 oo = _mm_fmadd_ps(m2, oz, _mm_fmadd_ps(m1, oy, _mm_fmadd_ps(m0, ox, _mm_load_ps(n.m[k][3]))));
-    __m128 idd = _mm_div_ps(one, _mm_fmadd_ps(m2, dz, _mm_fmadd_ps(m1, dy, _mm_mul_ps(m0, dx))));
-    if (unit) _mm_store_ps(unit->o[k], oo), _mm_store_ps(unit->inv_dir[k], idd);
+    __m128 dd = _mm_fmadd_ps(m2, dz, _mm_fmadd_ps(m1, dy, _mm_mul_ps(m0, dx)));
+    __m128 idd = _mm_div_ps(one, dd);
+    if (unit) _mm_store_ps(unit->o[k], oo), _mm_store_ps(unit->dir[k], dd), _mm_store_ps(unit->inv_dir[k], idd);
     t0[k] = _mm_mul_ps(_mm_xor_ps(oo, sign), idd);
     t1[k] = _mm_mul_ps(_mm_sub_ps(one, oo), idd);
   }
@@ -311,8 +316,10 @@ template <int W>
   for (int k = 0; k < 3; ++k) {
     const __m256 m0 = _mm256_load_ps(n.m[k][0]), m1 = _mm256_load_ps(n.m[k][1]), m2 = _mm256_load_ps(n.m[k][2]);
     const __m256 oo = _mm256_fmadd_ps(m2, oz, _mm256_fmadd_ps(m1, oy, _mm256_fmadd_ps(m0, ox, _mm256_load_ps(n.m[k][3]))));
-    const __m256 idd = _mm256_div_ps(one, _mm256_fmadd_ps(m2, dz, _mm256_fmadd_ps(m1, dy, _mm256_mul_ps(m0, dx))));
-    if (unit) _mm256_store_ps(unit->o[k], oo), _mm256_store_ps(unit->inv_dir[k], idd);
+    const __m256 dd = _mm256_fmadd_ps(m2, dz, _mm256_fmadd_ps(m1, dy, _mm256_mul_ps(m0, dx)));
+    const __m256 idd = _mm256_div_ps(one, dd);
+    if (unit)
+      _mm256_store_ps(unit->o[k], oo), _mm256_store_ps(unit->dir[k], dd), _mm256_store_ps(unit->inv_dir[k], idd);
     t0[k] = _mm256_mul_ps(_mm256_xor_ps(oo, sign), idd);
     t1[k] = _mm256_mul_ps(_mm256_sub_ps(one, oo), idd);
   }

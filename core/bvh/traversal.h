@@ -90,17 +90,18 @@ struct Found {
 
 /// The children of an OBB node of N slots that the ray enters, into `f`
 /// (with boxed leaves, each with the ray in its box: read only for leaves).
-template <bool Simd, bool Boxes, int N, int W>
+template <bool Simd, LeafLayout Leaf, int N, int W>
 [[gnu::always_inline]] inline void visit_obb(const OBBNode<N>& n, const RayPrecomp& r, float tfar, Found<W>& f) {
+  constexpr bool Boxes = Leaf != LeafLayout::refs;
   UnitRays<N> unit;
   UnitRays<N>* want = Boxes ? &unit : nullptr;
   ChildHits<N> h = Simd ? intersect_children_simd(n, r, tfar, want) : intersect_children_scalar(n, r, tfar, want);
-  if constexpr (Boxes) to_leaf_rays<Simd>(unit);
+  if constexpr (Boxes) to_leaf_rays<Simd, Leaf>(unit);
   for (int m = h.mask; m; m &= m - 1) {
     int i = __builtin_ctz(m);
     f.ref[f.n] = n.child[i];
     f.entry[f.n] = h.entry[i];
-    if constexpr (Boxes) f.frame[f.n] = as_frame(unit.leaf_ray(i));
+    if constexpr (Boxes) f.frame[f.n] = as_frame(leaf_ray<Leaf>(unit, i));
     ++f.n;
   }
 }
@@ -173,7 +174,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   int sp = 0;
   NodeRef ref = bvh.root;
   // The frame of `ref`, if it needs one: the root's box, or the ray in it.
-  ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray(r, bvh.root_box)) : as_frame(bvh.root_box);
+  ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, bvh.root_box)) : as_frame(bvh.root_box);
   Found<W> f;
   // Found child c pushed (its lines asked for at once), or visited next.
   auto push = [&](int c) __attribute__((always_inline)) {
@@ -202,7 +203,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
           if (Quant && n.child[i].type() == NodeType::quant) f.frame[f.n] = as_frame(n.box(i));
-          if (Boxes && n.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray(r, n.box(i)));
+          if (Boxes && n.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, n.box(i)));
           ++f.n;
         }
         break;
@@ -218,7 +219,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray(r, boxes[i]))
+          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, boxes[i]))
                                                                       : as_frame(boxes[i]);
           ++f.n;
         }
@@ -226,8 +227,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       }
       case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
-        if (W == 8 && ref.type() == NodeType::obb4) visit_obb<Simd, Boxes>(bvh.obb4_nodes[ref.index()], r, tfar, f);
-        else visit_obb<Simd, Boxes>(bvh.obb_nodes[ref.index()], r, tfar, f);
+        if (W == 8 && ref.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref.index()], r, tfar, f);
+        else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref.index()], r, tfar, f);
         break;
       case NodeType::leaf: {
         if constexpr (Count) {

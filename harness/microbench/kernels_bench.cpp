@@ -95,13 +95,15 @@ BENCHMARK(BM_ObbNode<8, true>)->Name("node/obb8/simd");
 BENCHMARK(BM_QuantNode<8, false>)->Name("node/quant8/scalar");
 BENCHMARK(BM_QuantNode<8, true>)->Name("node/quant8/simd");
 
-/// A leaf test `test(ray) -> mask` of n segments against rays through the grid.
-template <class F>
+/// A leaf test `test(ray) -> mask` of n segments against rays through the
+/// grid, in the frames of layout Leaf (LeafRay).
+template <LeafLayout Leaf, class F>
 void run_leaf(benchmark::State& state, Rng& rng, unsigned n, F test) {
   std::vector<LeafRay> rays;
   for (int i = 0; i < 1024; ++i) {
     Vec3f o{rng.uniform(0, 255), rng.uniform(0, 255), -300}, d = Vec3f{rng.uniform(0, 255), rng.uniform(0, 255), 255} - o;
-    rays.push_back({{o.x, o.y, o.z}, {1 / d.x, 1 / d.y, 1 / d.z}});
+    if (Leaf == LeafLayout::obbs) rays.push_back({{o.x, o.y, o.z}, {d.x, d.y, d.z}});
+    else rays.push_back({{o.x, o.y, o.z}, {1 / d.x, 1 / d.y, 1 / d.z}});
   }
   size_t i = 0;
   for (auto _ : state) {
@@ -123,7 +125,7 @@ void BM_LeafBoxes16(benchmark::State& state) {
       q[a * n + k] = uint8_t(rng.below(200));
       q[(3 + a) * n + k] = uint8_t(q[a * n + k] + 40);
     }
-  run_leaf(state, rng, n, [&](const LeafRay& l) {
+  run_leaf<LeafLayout::boxes>(state, rng, n, [&](const LeafRay& l) {
     return Simd ? leaf_box_mask(q, n, l, 0.0f, 1e30f) : leaf_box_mask_scalar(q, n, l, 0.0f, 1e30f);
   });
 }
@@ -144,7 +146,7 @@ void BM_LeafObbs16(benchmark::State& state) {
       std::memcpy(q + kObbRotationBytes * n + 2 * (row * n + k), &lo, 2);
       std::memcpy(q + kObbRotationBytes * n + 2 * ((3 + row) * n + k), &hi, 2);
     }
-  run_leaf(state, rng, n, [&](const LeafRay& l) {
+  run_leaf<LeafLayout::obbs>(state, rng, n, [&](const LeafRay& l) {
     return Simd ? leaf_obb_mask(q, n, l, 0.0f, 1e30f) : leaf_obb_mask_scalar(q, n, l, 0.0f, 1e30f);
   });
 }

@@ -158,7 +158,7 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
     const std::vector<uint8_t> q = codes_of(l);
     const unsigned k = rng.below(n);
     const RayPrecomp r(ray_through(rng, l, k));
-    LeafRay lr;
+    LeafRay lr, lro;  // the frames of axis-aligned and of oriented segment boxes
     if (oriented) {
       // As traversal gets it: the OBB node's test of the leaf's box.
       OBBNode4 node{};
@@ -171,10 +171,14 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
       UnitRays4 unit;
       const ChildHits<4> h = intersect_children_simd(node, r, r.ray.tfar, &unit);
       EXPECT_EQ(h.mask, 15) << "trial " << trial << ": the ray passes through the leaf's box";
-      to_leaf_rays<true>(unit);
-      lr = unit.leaf_ray(2);
+      UnitRays4 unit_o = unit;
+      to_leaf_rays<true, LeafLayout::boxes>(unit);
+      to_leaf_rays<true, LeafLayout::obbs>(unit_o);
+      lr = leaf_ray<LeafLayout::boxes>(unit, 2);
+      lro = leaf_ray<LeafLayout::obbs>(unit_o, 2);
     } else {
-      lr = leaf_ray(r, l.frame.box);
+      lr = leaf_ray<LeafLayout::boxes>(r, l.frame.box);
+      lro = leaf_ray<LeafLayout::obbs>(r, l.frame.box);
     }
     const unsigned mask = leaf_box_mask(q.data(), n, lr, r.ray.tnear, r.ray.tfar);
     EXPECT_TRUE(mask >> k & 1) << "trial " << trial << (oriented ? " (OBB frame)" : " (AABB frame)");
@@ -183,9 +187,9 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
     EXPECT_FALSE(leaf_box_mask(q.data(), n, lr, r.ray.tnear, -1.0f)) << "tfar below tnear";
     // The same for the oriented boxes, which cull more.
     const std::vector<uint8_t> qo = codes_of(l, LeafLayout::obbs);
-    const unsigned omask = leaf_obb_mask(qo.data(), n, lr, r.ray.tnear, r.ray.tfar);
+    const unsigned omask = leaf_obb_mask(qo.data(), n, lro, r.ray.tnear, r.ray.tfar);
     EXPECT_TRUE(omask >> k & 1) << "trial " << trial << (oriented ? " (OBB frame)" : " (AABB frame), oriented boxes");
-    EXPECT_EQ(omask, leaf_obb_mask_scalar(qo.data(), n, lr, r.ray.tnear, r.ray.tfar));
+    EXPECT_EQ(omask, leaf_obb_mask_scalar(qo.data(), n, lro, r.ray.tnear, r.ray.tfar));
     entered += unsigned(__builtin_popcount(mask)), entered_oriented += unsigned(__builtin_popcount(omask));
   }
   EXPECT_LT(entered_oriented, entered) << "oriented boxes are the tighter";
@@ -204,12 +208,14 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
         q[a * n + k] = std::min(x, y), q[(3 + a) * n + k] = std::max(x, y);
       }
     for (unsigned i = 6 * n; i < q.size(); ++i) q[i] = uint8_t(rng.below(256));  // padding: never decides
-    LeafRay l;
+    LeafRay l, lo;  // for axis-aligned boxes (inverse direction) and oriented ones (direction)
     for (int a = 0; a < 3; ++a) {
       l.o[a] = rng.uniform(-100.0f, 360.0f);
       const float d = rng.below(8) == 0 ? 0.0f : rng.uniform(-1.0f, 1.0f);
-      l.rd[a] = 1.0f / d;  // ±inf for a ray in a slab's plane
+      l.d[a] = 1.0f / d;  // ±inf for a ray in a slab's plane
+      lo.d[a] = d;
       if (rng.below(16) == 0) l.o[a] = float(q[a * n]);  // on a box's face
+      lo.o[a] = l.o[a];
     }
     const float tfar = rng.below(3) == 0 ? inf : rng.uniform(0.0f, 400.0f);
     // Oriented boxes from random codes: any rotation, bounds around the grid.
@@ -222,7 +228,7 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
         std::memcpy(&qo[kObbRotationBytes * n + 2 * (row * n + k)], &lo, 2);
         std::memcpy(&qo[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], &hi, 2);
       }
-    ASSERT_EQ(leaf_obb_mask(qo.data(), n, l, 0.0f, tfar), leaf_obb_mask_scalar(qo.data(), n, l, 0.0f, tfar))
+    ASSERT_EQ(leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar), leaf_obb_mask_scalar(qo.data(), n, lo, 0.0f, tfar))
         << "trial " << trial << ", " << n << " oriented boxes";
     const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar);
     ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar)) << "trial " << trial << ", " << n << " boxes";

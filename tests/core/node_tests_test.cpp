@@ -4,6 +4,7 @@
 // occupancy mask: bit i exactly when child i is not an empty slot.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstring>
 #include <iterator>
 
@@ -106,10 +107,13 @@ void check_node_tests() {
     UnitRays<W> us, uc;
     const ChildHits<W> os = intersect_children_simd(obb, r, tfar, &us);
     expect_same<W>(os, intersect_children_scalar(obb, r, tfar, &uc), trial);
-    for (int i = 0; i < live; ++i) {
-      const LeafRay a = us.leaf_ray(i), b = uc.leaf_ray(i);
-      EXPECT_EQ(std::memcmp(&a, &b, sizeof(LeafRay)), 0) << "unit rays differ, trial " << trial << " child " << i;
-    }
+    for (int i = 0; i < live; ++i)
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(std::bit_cast<uint32_t>(us.o[k][i]), std::bit_cast<uint32_t>(uc.o[k][i])) << "trial " << trial;
+        EXPECT_EQ(std::bit_cast<uint32_t>(us.dir[k][i]), std::bit_cast<uint32_t>(uc.dir[k][i])) << "trial " << trial;
+        EXPECT_EQ(std::bit_cast<uint32_t>(us.inv_dir[k][i]), std::bit_cast<uint32_t>(uc.inv_dir[k][i]))
+            << "trial " << trial;
+      }
     entered += __builtin_popcount(unsigned(os.mask)) + __builtin_popcount(unsigned(qs.mask));
   }
   EXPECT_GT(entered, 1000) << "rays must enter boxes often for the comparison to mean something";
