@@ -18,6 +18,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -57,9 +58,9 @@ inline float grid_inv_dir(float inv_unit_dir) { return inv_unit_dir * (1.0f / kL
 
 /// The leaf ray of an axis-aligned frame, the world box `b` the parent tests,
 /// for leaves of layout Leaf (LeafRay: the inverse direction for axis-aligned
-/// boxes, the direction for oriented ones).
+/// boxes, the direction for oriented ones). The scalar definition.
 template <LeafLayout Leaf>
-inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
+inline LeafRay leaf_ray_scalar(const RayPrecomp& r, const Box3f& b) {
   const Vec3f s = unit_scale(b);
   LeafRay l;
   for (int a = 0; a < 3; ++a) {
@@ -67,6 +68,42 @@ inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
     l.d[a] = Leaf == LeafLayout::obbs ? grid_dir(r.ray.dir[a] * s[a]) : grid_inv_dir(r.inv_dir[a] / s[a]);
   }
   return l;
+}
+
+/// leaf_ray_scalar with the three axes in the lanes of one register, inlined
+/// where the parent's children are tested (as a call it was 7 % of a
+/// traversal's instructions): the same operations per lane (min and max are
+/// exact), so the same bits (tests/core checks it).
+template <LeafLayout Leaf>
+[[gnu::always_inline]] inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
+#if defined(__SSE2__)
+  static_assert(offsetof(RayPrecomp, inv_dir) == offsetof(RayPrecomp, inv_dir_len) + sizeof(float));
+  // x, y, z in lanes 0 … 2 (lane 3 is never stored), by loads within the structs.
+  auto xyz_after = [](const float* p) {  // the three floats after p
+    const __m128 v = _mm_loadu_ps(p);
+    return _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 3, 2, 1));
+  };
+  const __m128 lo = _mm_loadu_ps(&b.lower.x), hi = xyz_after(&b.lower.z);
+  // unit_scale: 1 / max(extent, floor), floor from the largest |coordinate|.
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 a = _mm_max_ps(_mm_andnot_ps(sign, lo), _mm_andnot_ps(sign, hi));
+  const __m128 m = _mm_max_ps(a, _mm_max_ps(_mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 1, 1, 1)),
+                                            _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 2, 2, 2))));
+  const __m128 floor = _mm_add_ps(_mm_mul_ps(_mm_shuffle_ps(m, m, 0), _mm_set1_ps(0x1p-20f)), _mm_set1_ps(0x1p-100f));
+  const __m128 s = _mm_div_ps(_mm_set1_ps(1.0f), _mm_max_ps(floor, _mm_sub_ps(hi, lo)));
+  const __m128 o = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(&r.ray.org.x), lo), s),
+                                         _mm_set1_ps(kLeafGridScale)),
+                              _mm_set1_ps(kLeafGridOffset));
+  const __m128 d = Leaf == LeafLayout::obbs
+                       ? _mm_mul_ps(_mm_mul_ps(_mm_loadu_ps(&r.ray.dir.x), s), _mm_set1_ps(kLeafGridScale))
+                       : _mm_mul_ps(_mm_div_ps(xyz_after(&r.inv_dir_len), s), _mm_set1_ps(1.0f / kLeafGridScale));
+  alignas(16) float out[8];
+  _mm_store_ps(out, o);
+  _mm_store_ps(out + 4, d);
+  return {{out[0], out[1], out[2]}, {out[4], out[5], out[6]}};
+#else
+  return leaf_ray_scalar<Leaf>(r, b);
+#endif
 }
 
 /// The leaf rays of an OBB node's W children, from the rays in their unit

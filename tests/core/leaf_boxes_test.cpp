@@ -4,6 +4,7 @@
 // ray passes through, and the 8-wide tests decide as the scalar ones.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -193,6 +194,31 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
     entered += unsigned(__builtin_popcount(mask)), entered_oriented += unsigned(__builtin_popcount(omask));
   }
   EXPECT_LT(entered_oriented, entered) << "oriented boxes are the tighter";
+}
+
+TEST(LeafBoxes, LeafRaysOfAxisAlignedFramesAreTheScalarOnesBitForBit) {
+  Rng rng(17);
+  auto bits = [](const LeafRay& l) {
+    std::array<uint32_t, 6> b;
+    std::memcpy(b.data(), &l, sizeof l);
+    return b;
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    // Boxes of every size and place, flat ones (an extent below the floor) and
+    // points among them; rays in a slab's plane (inverse direction ±inf).
+    const float scale = std::ldexp(1.0f, int(rng.below(40)) - 20);
+    Box3f b;
+    b.extend(test::random_vec(rng, -scale, scale));
+    if (rng.below(8) != 0) b.extend(test::random_vec(rng, -scale, scale));
+    if (rng.below(4) == 0) b.upper.y = b.lower.y;
+    Ray ray{test::random_vec(rng, -4 * scale, 4 * scale), test::random_vec(rng, -1, 1)};
+    if (rng.below(4) == 0) ray.dir.x = 0.0f;
+    const RayPrecomp r(ray);
+    EXPECT_EQ(bits(leaf_ray<LeafLayout::boxes>(r, b)), bits(leaf_ray_scalar<LeafLayout::boxes>(r, b)))
+        << "trial " << trial;
+    EXPECT_EQ(bits(leaf_ray<LeafLayout::obbs>(r, b)), bits(leaf_ray_scalar<LeafLayout::obbs>(r, b)))
+        << "trial " << trial;
+  }
 }
 
 TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
