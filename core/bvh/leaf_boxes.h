@@ -70,20 +70,18 @@ inline LeafRay leaf_ray_scalar(const RayPrecomp& r, const Box3f& b) {
   return l;
 }
 
-/// leaf_ray_scalar with the three axes in the lanes of one register, inlined
-/// where the parent's children are tested (as a call it was 7 % of a
-/// traversal's instructions): the same operations per lane (min and max are
-/// exact), so the same bits (tests/core checks it).
-template <LeafLayout Leaf>
-[[gnu::always_inline]] inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
 #if defined(__SSE2__)
+namespace detail {
+/// leaf_ray_scalar of the box [lo, hi] given in lanes 0 … 2 (lane 3 is never
+/// stored), the three axes at once: the same operations per lane (min and
+/// max are exact), so the same bits (tests/core checks it).
+template <LeafLayout Leaf>
+[[gnu::always_inline]] inline LeafRay leaf_ray_lanes(const RayPrecomp& r, __m128 lo, __m128 hi) {
   static_assert(offsetof(RayPrecomp, inv_dir) == offsetof(RayPrecomp, inv_dir_len) + sizeof(float));
-  // x, y, z in lanes 0 … 2 (lane 3 is never stored), by loads within the structs.
-  auto xyz_after = [](const float* p) {  // the three floats after p
+  auto xyz_after = [](const float* p) {  // the three floats after p, by a load within the struct
     const __m128 v = _mm_loadu_ps(p);
     return _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 3, 2, 1));
   };
-  const __m128 lo = _mm_loadu_ps(&b.lower.x), hi = xyz_after(&b.lower.z);
   // unit_scale: 1 / max(extent, floor), floor from the largest |coordinate|.
   const __m128 sign = _mm_set1_ps(-0.0f);
   const __m128 a = _mm_max_ps(_mm_andnot_ps(sign, lo), _mm_andnot_ps(sign, hi));
@@ -101,8 +99,30 @@ template <LeafLayout Leaf>
   _mm_store_ps(out, o);
   _mm_store_ps(out + 4, d);
   return {{out[0], out[1], out[2]}, {out[4], out[5], out[6]}};
+}
+}  // namespace detail
+#endif
+
+/// leaf_ray_scalar, inlined where the parent's children are tested (as a
+/// call it was 7 % of a traversal's instructions), the three axes in one
+/// register.
+template <LeafLayout Leaf>
+[[gnu::always_inline]] inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
+#if defined(__SSE2__)
+  const __m128 lo = _mm_loadu_ps(&b.lower.x), hi = _mm_loadu_ps(&b.lower.z);  // by loads within the box
+  return detail::leaf_ray_lanes<Leaf>(r, lo, _mm_shuffle_ps(hi, hi, _MM_SHUFFLE(0, 3, 2, 1)));
 #else
   return leaf_ray_scalar<Leaf>(r, b);
+#endif
+}
+/// The same of a quantized node's decoded child box i, from its lanes.
+template <LeafLayout Leaf, int W>
+[[gnu::always_inline]] inline LeafRay leaf_ray(const RayPrecomp& r, const DecodedBoxes<W>& b, int i) {
+#if defined(__SSE2__)
+  return detail::leaf_ray_lanes<Leaf>(r, _mm_setr_ps(b.b[0][i], b.b[1][i], b.b[2][i], 0.0f),
+                                      _mm_setr_ps(b.b[3][i], b.b[4][i], b.b[5][i], 0.0f));
+#else
+  return leaf_ray_scalar<Leaf>(r, b.box(i));
 #endif
 }
 

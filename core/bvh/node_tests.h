@@ -28,6 +28,15 @@ struct ChildHits {
   alignas(4 * W) float entry[W];
 };
 
+/// A quantized node's child boxes as its test decodes them, by coordinate
+/// (lower x, y, z, upper x, y, z: Box3f's order) and lane; lanes of live
+/// children only.
+template <int W>
+struct DecodedBoxes {
+  alignas(4 * W) float b[6][W];
+  Box3f box(int i) const { return {{b[0][i], b[1][i], b[2][i]}, {b[3][i], b[4][i], b[5][i]}}; }
+};
+
 /// A ray in a boxed leaf's grid coordinates (leaf_boxes.h), with the ray's
 /// own t (the frame maps are affine): origin o and, per axis, what the leaf's
 /// test takes: for axis-aligned boxes the inverse direction (slabs,
@@ -159,12 +168,13 @@ ChildHits<W> intersect_children_scalar(const AABBNode<W>& n, const RayPrecomp& r
 
 template <int W>
 ChildHits<W> intersect_children_scalar(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
-                                       Box3f (&boxes)[W]) {
+                                       DecodedBoxes<W>& boxes) {
   ChildHits<W> h;
   for (int i = 0; i < W; ++i) {
     if (n.child[i].is_empty()) continue;
-    boxes[i] = decode_child_box(n, i, frame);
-    if (detail::slab_box(r, boxes[i], tfar, h.entry[i])) h.mask |= 1 << i;
+    const Box3f b = decode_child_box(n, i, frame);
+    for (int a = 0; a < 3; ++a) boxes.b[a][i] = b.lower[a], boxes.b[3 + a][i] = b.upper[a];
+    if (detail::slab_box(r, b, tfar, h.entry[i])) h.mask |= 1 << i;
   }
   return h;
 }
@@ -198,18 +208,6 @@ ChildHits<W> intersect_children_scalar(const OBBNode<W>& n, const RayPrecomp& r,
 #if defined(__AVX2__)
 inline constexpr bool kSimdNodes = true;
 
-namespace detail {
-/// The decoded boxes of the entered children, from bounds stored by axis
-/// (lower x, y, z, upper x, y, z) and lane.
-template <int W>
-[[gnu::always_inline]] inline void entered_boxes(const float (&b)[6][W], int mask, Box3f (&boxes)[W]) {
-  for (int m = mask; m; m &= m - 1) {
-    const int i = __builtin_ctz(m);
-    boxes[i] = {{b[0][i], b[1][i], b[2][i]}, {b[3][i], b[4][i], b[5][i]}};
-  }
-}
-}  // namespace detail
-
 [[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const AABBNode4& n, const RayPrecomp& r, float tfar) {
   ChildHits<4> h;
   h.mask = detail::slab_boxes4(r, _mm_load_ps(n.lower_x), _mm_load_ps(n.upper_x), _mm_load_ps(n.lower_y),
@@ -229,8 +227,9 @@ template <int W>
   return h;
 }
 
-[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const QuantNode4& n, const Box3f& frame, const RayPrecomp& r, float tfar,
-                                         Box3f (&boxes)[4]) {
+[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const QuantNode4& n, const Box3f& frame,
+                                                                   const RayPrecomp& r, float tfar,
+                                                                   DecodedBoxes<4>& boxes) {
   // decode_lower(lo, step, q) = lo + float(q)·step; decode_upper = hi − float(255 − q)·step.
   auto q4 = [](const uint8_t* q) {
     return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(q))));
@@ -250,17 +249,14 @@ template <int W>
   axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
   ChildHits<4> h;
   h.mask = detail::slab_boxes4(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(n.child);
-  if (h.mask) {
-    alignas(16) float b[6][4];
-    _mm_store_ps(b[0], lx), _mm_store_ps(b[1], ly), _mm_store_ps(b[2], lz);
-    _mm_store_ps(b[3], ux), _mm_store_ps(b[4], uy), _mm_store_ps(b[5], uz);
-    detail::entered_boxes(b, h.mask, boxes);
-  }
+  _mm_store_ps(boxes.b[0], lx), _mm_store_ps(boxes.b[1], ly), _mm_store_ps(boxes.b[2], lz);
+  _mm_store_ps(boxes.b[3], ux), _mm_store_ps(boxes.b[4], uy), _mm_store_ps(boxes.b[5], uz);
   return h;
 }
 
 [[gnu::always_inline]] inline ChildHits<8> intersect_children_simd(const QuantNode<8>& n, const Box3f& frame,
-                                                                   const RayPrecomp& r, float tfar, Box3f (&boxes)[8]) {
+                                                                   const RayPrecomp& r, float tfar,
+                                                                   DecodedBoxes<8>& boxes) {
   // As the 4-wide test, eight codes per load.
   auto codes = [](const uint8_t* q) {
     return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)));
@@ -277,12 +273,8 @@ template <int W>
   axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
   ChildHits<8> h;
   h.mask = detail::slab_boxes8(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(n.child);
-  if (h.mask) {
-    alignas(32) float b[6][8];
-    _mm256_store_ps(b[0], lx), _mm256_store_ps(b[1], ly), _mm256_store_ps(b[2], lz);
-    _mm256_store_ps(b[3], ux), _mm256_store_ps(b[4], uy), _mm256_store_ps(b[5], uz);
-    detail::entered_boxes(b, h.mask, boxes);
-  }
+  _mm256_store_ps(boxes.b[0], lx), _mm256_store_ps(boxes.b[1], ly), _mm256_store_ps(boxes.b[2], lz);
+  _mm256_store_ps(boxes.b[3], ux), _mm256_store_ps(boxes.b[4], uy), _mm256_store_ps(boxes.b[5], uz);
   return h;
 }
 
@@ -336,7 +328,7 @@ ChildHits<W> intersect_children_simd(const AABBNode<W>& n, const RayPrecomp& r, 
 }
 template <int W>
 ChildHits<W> intersect_children_simd(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
-                                     Box3f (&boxes)[W]) {
+                                     DecodedBoxes<W>& boxes) {
   return intersect_children_scalar(n, frame, r, tfar, boxes);
 }
 template <int W>

@@ -211,7 +211,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       case NodeType::quant: {
         if constexpr (Count) ++counters.visits_quant;
         const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
-        Box3f boxes[W];
+        DecodedBoxes<W> boxes;
         const Box3f own = as_box(frame);
         ChildHits<W> h = Simd ? intersect_children_simd(n, own, r, tfar, boxes)
                            : intersect_children_scalar(n, own, r, tfar, boxes);
@@ -219,8 +219,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, boxes[i]))
-                                                                      : as_frame(boxes[i]);
+          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, boxes, i))
+                                                                      : as_frame(boxes.box(i));
           ++f.n;
         }
         break;

@@ -77,7 +77,7 @@ void BM_ObbNode(benchmark::State& state) {
 template <int W, bool Simd>
 void BM_QuantNode(benchmark::State& state) {
   run_node<W>(state, [](const NodeScene<W>& s, const RayPrecomp& r) {
-    Box3f boxes[W];
+    DecodedBoxes<W> boxes;
     return Simd ? intersect_children_simd(s.quant, s.frame, r, 1e30f, boxes)
                 : intersect_children_scalar(s.quant, s.frame, r, 1e30f, boxes);
   });

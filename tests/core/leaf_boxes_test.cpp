@@ -218,6 +218,13 @@ TEST(LeafBoxes, LeafRaysOfAxisAlignedFramesAreTheScalarOnesBitForBit) {
         << "trial " << trial;
     EXPECT_EQ(bits(leaf_ray<LeafLayout::obbs>(r, b)), bits(leaf_ray_scalar<LeafLayout::obbs>(r, b)))
         << "trial " << trial;
+    // The same box as a quantized node's decoded child box, lane 5 of 8.
+    DecodedBoxes<8> lanes{};
+    for (int a = 0; a < 3; ++a) lanes.b[a][5] = b.lower[a], lanes.b[3 + a][5] = b.upper[a];
+    EXPECT_EQ(bits(leaf_ray<LeafLayout::obbs>(r, lanes, 5)), bits(leaf_ray_scalar<LeafLayout::obbs>(r, b)))
+        << "trial " << trial;
+    EXPECT_EQ(bits(leaf_ray<LeafLayout::boxes>(r, lanes, 5)), bits(leaf_ray_scalar<LeafLayout::boxes>(r, b)))
+        << "trial " << trial;
   }
 }
 

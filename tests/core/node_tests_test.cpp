@@ -97,12 +97,12 @@ void check_node_tests() {
     const RayPrecomp r(random_ray(rng));
     const float tfar = r.ray.tfar;
     expect_same<W>(intersect_children_simd(aabb, r, tfar), intersect_children_scalar(aabb, r, tfar), trial);
-    Box3f bs[W], bc[W];
+    DecodedBoxes<W> bs, bc;
     const ChildHits<W> qs = intersect_children_simd(quant, frame, r, tfar, bs);
     expect_same<W>(qs, intersect_children_scalar(quant, frame, r, tfar, bc), trial);
-    for (int mm = qs.mask; mm; mm &= mm - 1) {
-      const int i = __builtin_ctz(mm);
-      EXPECT_EQ(std::memcmp(&bs[i], &bc[i], sizeof(Box3f)), 0) << "decoded boxes differ, trial " << trial;
+    for (int i = 0; i < live; ++i) {
+      const Box3f a = bs.box(i), b = bc.box(i);
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof(Box3f)), 0) << "decoded boxes differ, trial " << trial << " child " << i;
     }
     UnitRays<W> us, uc;
     const ChildHits<W> os = intersect_children_simd(obb, r, tfar, &us);
