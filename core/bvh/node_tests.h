@@ -230,7 +230,7 @@ inline constexpr bool kSimdNodes = true;
 [[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const QuantNode4& n, const Box3f& frame,
                                                                    const RayPrecomp& r, float tfar,
                                                                    DecodedBoxes<4>& boxes) {
-  // decode_lower(lo, step, q) = lo + float(q)·step; decode_upper = hi − float(255 − q)·step.
+  // decode_lower(lo, step, q) = fma(q, step, lo); decode_upper = fma(−(255 − q), step, hi).
   auto q4 = [](const uint8_t* q) {
     return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(q))));
   };
@@ -240,8 +240,8 @@ inline constexpr bool kSimdNodes = true;
   };
   auto axis = [&](float lo, float hi, const uint8_t* ql, const uint8_t* qu, __m128& l, __m128& u) {
     __m128 step = _mm_set1_ps(quant_step(lo, hi));
-    l = _mm_add_ps(_mm_set1_ps(lo), _mm_mul_ps(q4(ql), step));
-    u = _mm_sub_ps(_mm_set1_ps(hi), _mm_mul_ps(nq4(qu), step));
+    l = _mm_fmadd_ps(q4(ql), step, _mm_set1_ps(lo));
+    u = _mm_fnmadd_ps(nq4(qu), step, _mm_set1_ps(hi));
   };
   __m128 lx, ux, ly, uy, lz, uz;
   axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);
@@ -263,9 +263,9 @@ inline constexpr bool kSimdNodes = true;
   };
   auto axis = [&](float lo, float hi, const uint8_t* ql, const uint8_t* qu, __m256& l, __m256& u) {
     const __m256 step = _mm256_set1_ps(quant_step(lo, hi));
-    l = _mm256_add_ps(_mm256_set1_ps(lo), _mm256_mul_ps(_mm256_cvtepi32_ps(codes(ql)), step));
+    l = _mm256_fmadd_ps(_mm256_cvtepi32_ps(codes(ql)), step, _mm256_set1_ps(lo));
     const __m256 nq = _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_set1_epi32(255), codes(qu)));
-    u = _mm256_sub_ps(_mm256_set1_ps(hi), _mm256_mul_ps(nq, step));
+    u = _mm256_fnmadd_ps(nq, step, _mm256_set1_ps(hi));
   };
   __m256 lx, ux, ly, uy, lz, uz;
   axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);

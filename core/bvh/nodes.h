@@ -73,11 +73,12 @@ static_assert(sizeof(QuantNode<8>) == 112);
 /// Decoding of 8-bit coordinates on the frame [lo, hi] of one axis with 255
 /// steps. Lower bounds count up from lo and upper bounds down from hi, so q = 0
 /// decodes to exactly lo and q = 255 to exactly hi: a conservative code always
-/// exists. Encoder and traversal call these same functions (and the build has
-/// -ffp-contract=off), so the decoded box is the one the encoder checked.
+/// exists. Encoder and traversal call these same functions, and the SIMD
+/// tests perform their fused multiply-adds (std::fma rounds once, as vfmadd
+/// does), so the decoded box is the one the encoder checked.
 inline float quant_step(float lo, float hi) { return (hi - lo) * (1.0f / 255.0f); }
-inline float decode_lower(float lo, float step, uint8_t q) { return lo + float(q) * step; }
-inline float decode_upper(float hi, float step, uint8_t q) { return hi - float(255 - q) * step; }
+inline float decode_lower(float lo, float step, uint8_t q) { return std::fma(float(q), step, lo); }
+inline float decode_upper(float hi, float step, uint8_t q) { return std::fma(-float(255 - q), step, hi); }
 
 /// The largest q whose decoded lower bound is ≤ v (v ≥ lo).
 inline uint8_t encode_lower(float lo, float step, float v) {
