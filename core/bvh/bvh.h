@@ -60,6 +60,9 @@ struct BvhOf {
   NodeRef root;
   Box3f root_box;        ///< world bounds of everything (the root's own box)
   unsigned levels = 3;   ///< L: a curve is tested as 2^L line pieces
+  /// The most references of any leaf (0 without leaves): traversal asks for
+  /// this many curves of every leaf, a loop of fixed count.
+  unsigned largest_leaf = 0;
 
   MemoryBytes memory() const {
     MemoryBytes m;

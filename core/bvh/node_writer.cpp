@@ -1,5 +1,6 @@
 #include "core/bvh/node_writer.h"
 
+#include <algorithm>
 #include <string>
 
 #include "core/bvh/leaf_boxes.h"
@@ -116,6 +117,7 @@ class Writer {
     if (c.count == 0) return NodeRef{};
     uint64_t first = bvh_.leaf_refs.size();
     for (uint32_t i = 0; i < c.count; ++i) bvh_.leaf_refs.push_back(tree_.prims[c.index + i]);
+    bvh_.largest_leaf = std::max(bvh_.largest_leaf, unsigned(c.count));
     if (layout_.leaf != LeafLayout::refs) {
       // Coded while the references still name the model's curves.
       const unsigned bytes = leaf_code_bytes(layout_.leaf);

@@ -169,6 +169,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
   const Curve* curves = bvh.curves->data();
+  const unsigned largest_leaf = bvh.largest_leaf;
   RawArray<StackEntry, traversal_stack_size(W)> stack;
   RawArray<ChildFrame, traversal_stack_size(W)> frames;
   int sp = 0;
@@ -250,8 +251,17 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         // All the leaf's curves asked for at once, so that their loads overlap
         // the test of its boxes (boxed leaves; +8–11 % MRPS incoherent, +5–10 %
         // coherent, against asking only for those whose box the ray enters)
-        // or of the curves before them.
-        for (unsigned k = 0; k < count; ++k) __builtin_prefetch(curves + refs[k].curve());
+        // or of the curves before them. A fixed number, 4, 8 or 16, as the
+        // hierarchy's largest leaf needs, the last curve again for the rest:
+        // a loop of the leaf's own count mispredicts its exit, and one of a
+        // count known only at run time is not unrolled (+2.5 % MRPS with
+        // leaves of 16, against 0 % for a loop to largest_leaf).
+        auto prefetch_curves = [&]<unsigned N>() __attribute__((always_inline)) {
+          for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[std::min(k, count - 1)].curve());
+        };
+        if (largest_leaf > 8) prefetch_curves.template operator()<16>();
+        else if (largest_leaf > 4) prefetch_curves.template operator()<8>();
+        else prefetch_curves.template operator()<4>();
         if constexpr (Boxes) {
           // Only the segments whose box the ray enters.
           const uint8_t* codes = bvh.leaf_boxes.data() + kCodeBytes * ref.leaf_first();

@@ -16,6 +16,7 @@ namespace hb::test {
 struct InvariantReport {
   std::vector<uint64_t> leaf_prims;  ///< every SegmentRef.bits found in leaves, with the model's curve index
   int most_children = 0;             ///< the most live children of any inner node
+  unsigned largest_leaf = 0;         ///< the most references of any leaf
   std::vector<std::string> errors;
 };
 
@@ -131,6 +132,9 @@ class BvhChecker {
         return;
       case NodeType::leaf:
         if (ref.leaf_count() > leaf_size_) fail("leaf of " + std::to_string(ref.leaf_count()) + " primitives");
+        if (ref.leaf_count() > bvh_.largest_leaf)
+          fail("leaf of " + std::to_string(ref.leaf_count()) + " references, beyond largest_leaf");
+        rep_.largest_leaf = std::max(rep_.largest_leaf, ref.leaf_count());
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
           const SegmentRef r = bvh_.leaf_refs[ref.leaf_first() + k];
           rep_.leaf_prims.push_back(r.with_curve(bvh_.model_curve(uint32_t(r.curve()))).bits);
@@ -189,6 +193,9 @@ template <int W>
   for (SegmentRef r : expected) want.push_back(r.bits);
   std::sort(want.begin(), want.end());
   std::sort(rep.leaf_prims.begin(), rep.leaf_prims.end());
+  if (rep.largest_leaf != bvh.largest_leaf)
+    rep.errors.push_back("largest_leaf is " + std::to_string(bvh.largest_leaf) + ", the largest leaf holds " +
+                         std::to_string(rep.largest_leaf));
   if (want != rep.leaf_prims)
     rep.errors.push_back("leaves hold " + std::to_string(rep.leaf_prims.size()) + " references, expected each of " +
                          std::to_string(want.size()) + " exactly once");
