@@ -108,6 +108,35 @@ template <bool Simd, LeafLayout Leaf, int N, int W>
 
 }  // namespace detail
 
+namespace detail {
+
+/// Sort key of found child i: its entry distance's bits made to order as
+/// unsigned integers (−0 taken as +0, which `<` does not tell apart), then i,
+/// so keys order as a stable sort by entry orders the children.
+inline uint64_t entry_key(float entry, int i) {
+  const uint32_t b = std::bit_cast<uint32_t>(entry + 0.0f);
+  const uint32_t ordered = b ^ (uint32_t(int32_t(b) >> 31) | 0x80000000u);
+  return uint64_t(ordered) << 32 | uint32_t(i);
+}
+/// Keys in ascending order by a sorting network (for 4 and 8 keys; a fixed
+/// sequence of compare-exchanges, without branches to mispredict).
+template <int N>
+[[gnu::always_inline]] inline void sort_keys(uint64_t (&k)[N]) {
+  static_assert(N == 4 || N == 8);
+  auto cx = [&](int i, int j) __attribute__((always_inline)) {
+    const uint64_t a = k[i], b = k[j];
+    k[i] = std::min(a, b), k[j] = std::max(a, b);
+  };
+  if constexpr (N == 4) {
+    cx(0, 1), cx(2, 3), cx(0, 2), cx(1, 3), cx(1, 2);
+  } else {
+    cx(0, 2), cx(1, 3), cx(4, 6), cx(5, 7), cx(0, 4), cx(1, 5), cx(2, 6), cx(3, 7), cx(0, 1), cx(2, 3);
+    cx(4, 5), cx(6, 7), cx(2, 4), cx(3, 5), cx(1, 4), cx(3, 6), cx(1, 2), cx(3, 4), cx(5, 6);
+  }
+}
+
+}  // namespace detail
+
 /// Entries a traversal stack of W-wide nodes may need: W − 1 per level on a
 /// path of at most 64 nodes (kMaxSahDepth, binned_sah_builder.h, bounds it), plus one.
 inline constexpr int traversal_stack_size(int W) { return W == 4 ? 256 : 512; }
@@ -290,12 +319,18 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       continue;
     }
     if (f.n > 0) {
-      int order[W];
-      for (int i = 0; i < W; ++i) order[i] = i;
-      for (int i = 1; i < f.n; ++i)
-        for (int j = i; j > 0 && f.entry[order[j]] < f.entry[order[j - 1]]; --j) std::swap(order[j], order[j - 1]);
-      for (int i = f.n - 1; i > 0; --i) push(order[i]);
-      go_to(order[0]);
+      // Three or more: by a sorting network of 4 keys, or of 8 at width 8
+      // (keys past f.n the largest); the insertion sort this replaces
+      // mispredicted about 11 times per ray.
+      auto order = [&]<int N>() __attribute__((always_inline)) {
+        uint64_t key[N];
+        for (int i = 0; i < N; ++i) key[i] = i < f.n ? entry_key(f.entry[i], i) : ~uint64_t(0);
+        sort_keys(key);
+        for (int i = f.n - 1; i > 0; --i) push(int(uint32_t(key[i])));
+        go_to(int(uint32_t(key[0])));
+      };
+      if (W == 4 || f.n <= 4) order.template operator()<4>();
+      else order.template operator()<W == 8 ? 8 : 4>();
       continue;
     }
     // Pop the next node the ray can still reach before its closest hit.
