@@ -106,10 +106,6 @@ template <bool Simd, LeafLayout Leaf, int N, int W>
   }
 }
 
-}  // namespace detail
-
-namespace detail {
-
 /// Sort key of found child i: its entry distance's bits made to order as
 /// unsigned integers (−0 taken as +0, which `<` does not tell apart), then i,
 /// so keys order as a stable sort by entry orders the children.
@@ -283,8 +279,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         // or of the curves before them. A fixed number, 4, 8 or 16, as the
         // hierarchy's largest leaf needs, the last curve again for the rest:
         // a loop of the leaf's own count mispredicts its exit, and one of a
-        // count known only at run time is not unrolled (+2.5 % MRPS with
-        // leaves of 16, against 0 % for a loop to largest_leaf).
+        // count known only at run time is not unrolled (+1–2 % MRPS with
+        // leaves of 16; a loop to largest_leaf gained nothing).
         auto prefetch_curves = [&]<unsigned N>() __attribute__((always_inline)) {
           for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[std::min(k, count - 1)].curve());
         };
