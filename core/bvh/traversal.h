@@ -325,8 +325,8 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         for (int i = f.n - 1; i > 0; --i) push(int(uint32_t(key[i])));
         go_to(int(uint32_t(key[0])));
       };
-      if (W == 4 || f.n <= 4) order.template operator()<4>();
-      else order.template operator()<W == 8 ? 8 : 4>();
+      if (W == 8 && f.n > 4) order.template operator()<8>();
+      else order.template operator()<4>();
       continue;
     }
     // Pop the next node the ray can still reach before its closest hit.
