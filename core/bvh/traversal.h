@@ -317,7 +317,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     if (f.n > 0) {
       // Three or more: by a sorting network of 4 keys, or of 8 at width 8
       // (keys past f.n the largest); the insertion sort this replaces
-      // mispredicted about 11 times per ray.
+      // mispredicted about 8 times per ray under callgrind.
       auto order = [&]<int N>() __attribute__((always_inline)) {
         uint64_t key[N];
         for (int i = 0; i < N; ++i) key[i] = i < f.n ? entry_key(f.entry[i], i) : ~uint64_t(0);
