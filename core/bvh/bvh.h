@@ -38,6 +38,11 @@ inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
   return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 18u : 0u);
 }
 
+/// References past a leaf's own that traversal may read: it asks for the
+/// curves of 4, 8 or 16 references from a leaf's first, whatever the leaf's
+/// count (traversal.h), so up to 15 past the last leaf's first.
+inline constexpr unsigned kLeafRefPadding = 15;
+
 /// A hierarchy of W-wide nodes: 4 is the paper's, 8 our extension.
 template <int W>
 struct BvhOf {
@@ -48,7 +53,9 @@ struct BvhOf {
   /// (NodeType::obb4); a W = 4 hierarchy keeps this empty.
   std::vector<OBBNode<4>> obb4_nodes;
   std::vector<QuantNode<W>> quant_nodes;
-  std::vector<SegmentRef> leaf_refs;            ///< curve fields index `curves`
+  /// The leaves' references (curve fields index `curves`), then
+  /// kLeafRefPadding copies of the last one, which traversal's prefetch reads.
+  std::vector<SegmentRef> leaf_refs;
   LeafLayout leaf_layout = LeafLayout::refs;
   /// Boxed leaves only (leaf_boxes.h): leaf_code_bytes per reference, a
   /// leaf's at that times leaf_first, structure of arrays; 16 bytes of

@@ -171,6 +171,7 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.leaf_layout = layout.leaf;
   // The 8-wide box tests read up to 14 bytes past a leaf's codes.
   if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
+  if (!bvh.leaf_refs.empty()) bvh.leaf_refs.resize(bvh.leaf_refs.size() + kLeafRefPadding, bvh.leaf_refs.back());
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
   bvh.obb_nodes.shrink_to_fit();

@@ -277,12 +277,14 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         // the test of its boxes (boxed leaves; +8–11 % MRPS incoherent, +5–10 %
         // coherent, against asking only for those whose box the ray enters)
         // or of the curves before them. A fixed number, 4, 8 or 16, as the
-        // hierarchy's largest leaf needs, the last curve again for the rest:
-        // a loop of the leaf's own count mispredicts its exit, and one of a
-        // count known only at run time is not unrolled (+1–2 % MRPS with
-        // leaves of 16; a loop to largest_leaf gained nothing).
+        // hierarchy's largest leaf needs, and so past the leaf's own
+        // references into the next leaf's (or the padding after the last,
+        // kLeafRefPadding): a loop of the leaf's own count mispredicts its
+        // exit, and one of a count known only at run time is not unrolled
+        // (+1–2 % MRPS with leaves of 16; a loop to largest_leaf gained
+        // nothing); clamping the index to the leaf cost 1.5–2.3 % more.
         auto prefetch_curves = [&]<unsigned N>() __attribute__((always_inline)) {
-          for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[std::min(k, count - 1)].curve());
+          for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[k].curve());
         };
         if (largest_leaf > 8) prefetch_curves.template operator()<16>();
         else if (largest_leaf > 4) prefetch_curves.template operator()<8>();

@@ -134,6 +134,9 @@ class BvhChecker {
         if (ref.leaf_count() > leaf_size_) fail("leaf of " + std::to_string(ref.leaf_count()) + " primitives");
         if (ref.leaf_count() > bvh_.largest_leaf)
           fail("leaf of " + std::to_string(ref.leaf_count()) + " references, beyond largest_leaf");
+        // Traversal's prefetch reads 16 references from a leaf's first at most.
+        if (ref.leaf_first() + 1 + kLeafRefPadding > bvh_.leaf_refs.size())
+          fail("a leaf's prefetch would read past the references' padding");
         rep_.largest_leaf = std::max(rep_.largest_leaf, ref.leaf_count());
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
           const SegmentRef r = bvh_.leaf_refs[ref.leaf_first() + k];

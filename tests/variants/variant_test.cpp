@@ -97,7 +97,11 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
   const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
-  EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * b.leaf_refs.size() + kLeafCodePadding : 0u);
+  // The references end in kLeafRefPadding copies of the last (none without leaves).
+  const size_t refs = b.leaf_refs.empty() ? 0 : b.leaf_refs.size() - kLeafRefPadding;
+  EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * refs + kLeafCodePadding : 0u);
+  if (!b.leaf_refs.empty())
+    for (size_t i = refs; i < b.leaf_refs.size(); ++i) EXPECT_EQ(b.leaf_refs[i], b.leaf_refs[refs - 1]);
   EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
   // The curves in leaf order: a permutation of the model's, first reached in
   // leaf order.
