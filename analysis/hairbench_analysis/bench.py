@@ -230,15 +230,19 @@ def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[
     """Given the repetitions (`reps`, as report() does), each row's ratio is the median of the
     pass-by-pass ratios: the sweep times repetition i at every thread count one after the other,
     so pass i at the most threads and pass i at one thread ran seconds apart, and a drift of the
-    machine between them is smaller than across the whole row. Called without them, the ratio of
-    the rows' medians."""
+    machine between them is smaller than across the whole row. Over several rounds, the smallest
+    case also lists its rounds' own medians: a slow spell of one core, which slows the 2-thread
+    passes only, shows as one round below the others. Called without them, the ratio of the rows'
+    medians."""
     threads = sorted(int(t) for t in runs["threads"].unique())
     if len(threads) < 2 or threads[0] != 1:
         return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
     most = threads[-1]
     keys = ["model", "variant", "theta", "ray_kind"]
+    by_pass = None
     if reps is not None and "rep" in reps.columns:
-        by_pass = _scaling(reps, most, keys + ["rep"])
+        rounds = ["round"] if "round" in reps.columns and reps["round"].nunique() > 1 else []
+        by_pass = _scaling(reps, most, keys + rounds + ["rep"])
         ratio = by_pass.groupby(keys, dropna=False, sort=False)["ratio"].median().reset_index()
         how = "pass by pass"
     else:
@@ -248,8 +252,15 @@ def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[
     for v, g in ratio.groupby("variant", sort=False):
         worst = g.loc[g["ratio"].idxmin()]
         theta = "" if pd.isna(worst["theta"]) else f" θ={worst['theta']:g}"
+        per_round = ""
+        if by_pass is not None and "round" in by_pass.columns:
+            case = by_pass
+            for k in keys:
+                case = case[case[k].isna()] if pd.isna(worst[k]) else case[case[k] == worst[k]]
+            medians = case.groupby("round", sort=True)["ratio"].median()
+            per_round = "; rounds " + ", ".join(f"{x:.2f}" for x in medians)
         out.append((worst["ratio"] >= SCALING, f"{v}: {most} threads / 1 thread ({how}), smallest {_times(worst['ratio'], SCALING)} "
-                                              f"({worst['model']}{theta} {worst['ray_kind']}), median "
+                                              f"({worst['model']}{theta} {worst['ray_kind']}{per_round}), median "
                                               f"{g['ratio'].median():.2f}x (target {SCALING}x)"))
     return out
 

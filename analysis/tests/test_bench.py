@@ -210,8 +210,26 @@ def test_thread_scaling_pairs_passes_across_rounds(tmp_path):
     res = load_rounds(dirs)
     line = next(t for _, t in bench.target4(res.runs, res.reps) if t.startswith("woop-b:"))
     assert "(pass by pass), smallest 2.00x" in line, line
+    assert "; rounds 2.00, 2.00)" in line, line  # each round's own median, the same drift in both
     pooled = next(t for _, t in bench.target4(res.runs) if t.startswith("woop-b:"))
     assert "(rows' medians), smallest 1.70x" in pooled, pooled
+
+
+def test_thread_scaling_lists_each_rounds_median_of_the_smallest_case(tmp_path):
+    # Round 2's 2-thread passes of woop-b at 0.7 of round 1's (a slow spell of one core), its
+    # 1-thread passes as they were: the smallest case's line shows round 1 at 2.00x and round 2
+    # at 1.40x, where the pooled passes give one median between them.
+    import pandas as pd
+    from hairbench_analysis.results import load_rounds
+    dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2)]
+    rows = pd.read_csv(dirs[1] / "results.csv")
+    slow = (rows["variant"] == "woop-b") & (rows["threads"] == 2)
+    rows.loc[slow, "mrps"] *= 0.7
+    rows.to_csv(dirs[1] / "results.csv", index=False)
+    res = load_rounds(dirs)
+    ok, line = next((ok, t) for ok, t in bench.target4(res.runs, res.reps) if t.startswith("woop-b:"))
+    assert "; rounds 2.00, 1.40)" in line, line
+    assert not ok, line  # the pooled median, 1.70x, is below 1.8
 
 
 def test_per_ray_table_shows_the_chosen_rows_with_their_counters_per_ray(tmp_path):
