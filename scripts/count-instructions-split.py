@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# scripts/count-instructions --split: one timed pass's instructions, branch misses and L1d
+# scripts/count-instructions --split: one timed pass's instructions, branch misses, L1d and L2
 # misses per ray, split by the case of the traversal loop (core/bvh/traversal.h) they run in
 # and the function inlined there (node tests, leaf boxes, curve tests; "its own code" is the
 # loop's bookkeeping). From callgrind's per-instruction costs (--dump-instr=yes) and objdump's
@@ -118,14 +118,17 @@ total = collections.Counter()
 split = collections.defaultdict(collections.Counter)
 for addr, v in costs.items():
     key = callee_of[addr]
-    for name, cols in (("instructions", ["Ir"]), ("branch misses", ["Bcm", "Bim"]), ("L1d misses", ["D1mr", "D1mw"])):
+    for name, cols in (("instructions", ["Ir"]), ("branch misses", ["Bcm", "Bim"]), ("L1d misses", ["D1mr", "D1mw"]),
+                       ("L2 misses", ["DLmr", "DLmw"])):
         n = sum(v[idx[c]] for c in cols if c in idx)
         split[key][name] += n
         total[name] += n
-print(f"{'case':18s} {'inlined function':32s} {'instructions':>12s} {'branch misses':>13s} {'L1d misses':>10s}  (per ray)")
+print(f"{'case':18s} {'inlined function':32s} {'instructions':>12s} {'branch misses':>13s} {'L1d misses':>10s} "
+      f"{'L2 misses':>9s}  (per ray)")
 for key, c in sorted(split.items(), key=lambda kv: -kv[1]["instructions"]):
     if c["instructions"] / rays < 5:
         continue
     print(f"{key[0]:18s} {key[1] or '(its own code)':32s} {c['instructions'] / rays:12,.0f} {c['branch misses'] / rays:13.1f} "
-          f"{c['L1d misses'] / rays:10.1f}")
-print(f"{'all':18s} {'':32s} {total['instructions'] / rays:12,.0f} {total['branch misses'] / rays:13.1f} {total['L1d misses'] / rays:10.1f}")
+          f"{c['L1d misses'] / rays:10.1f} {c['L2 misses'] / rays:9.1f}")
+print(f"{'all':18s} {'':32s} {total['instructions'] / rays:12,.0f} {total['branch misses'] / rays:13.1f} "
+      f"{total['L1d misses'] / rays:10.1f} {total['L2 misses'] / rays:9.1f}")
