@@ -164,13 +164,14 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.curves = std::move(curves);
   bvh.levels = levels;
   bvh.root_box = tree.root.aabb;
-  bvh.leaf_refs.reserve(tree.prims.size());
+  bvh.leaf_refs.reserve(tree.prims.size() + kLeafRefPadding);
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
   bvh.root = Writer<W>(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
   bvh.leaf_layout = layout.leaf;
   // The 8-wide box tests read up to 14 bytes past a leaf's codes.
   if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
+  // Traversal's curve prefetch reads up to 15 references past a leaf's first (kLeafRefPadding).
   if (!bvh.leaf_refs.empty()) bvh.leaf_refs.resize(bvh.leaf_refs.size() + kLeafRefPadding, bvh.leaf_refs.back());
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
