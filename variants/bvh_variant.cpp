@@ -30,6 +30,13 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   report_.extra["leaf"] = leaf;
   width_ = option_value(info, params.options, "width").get<unsigned>();
   report_.extra["width"] = width_;
+  if (comp_.layout.quantize) {
+    std::string frame = option_value(info, params.options, "quant_frame").get<std::string>();
+    layout.framed_quant = frame == "own";
+    report_.extra["quant_frame"] = frame;
+  } else if (params.options.contains("quant_frame")) {
+    throw Error(name_ + ": option quant_frame: only variants with quantized nodes take it");
+  }
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
@@ -113,8 +120,8 @@ std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> 
 }  // namespace hb
 
 namespace hb {
-std::vector<VariantOption> bvh_variant_options() {
-  return {{"kernel", "string", "\"simd\"",
+std::vector<VariantOption> bvh_variant_options(bool quantized) {
+  std::vector<VariantOption> options = {{"kernel", "string", "\"simd\"",
            "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
            "Both give the same hits bit for bit",
            {"\"simd\"", "\"scalar\""}},
@@ -127,12 +134,20 @@ std::vector<VariantOption> bvh_variant_options() {
            "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
            "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide AVX node tests",
            {"4", "8"}}};
+  if (quantized)
+    options.push_back({"quant_frame", "string", "\"parent\"",
+                       "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
+                       "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "
+                       "(24 B more, as Embree's quantized BVH8 nodes), so nothing is carried and children are coded in the "
+                       "union of their own boxes",
+                       {"\"parent\"", "\"own\""}});
+  return options;
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {
   bool uses_theta = c.prims == PrimitiveSet::segments;
   std::string n = name;
   return {std::move(name), std::move(paper_name), std::move(description), uses_theta,
-          [c, n] { return std::make_unique<BvhVariant>(c, n); }, /*exact=*/true, bvh_variant_options()};
+          [c, n] { return std::make_unique<BvhVariant>(c, n); }, /*exact=*/true, bvh_variant_options(c.layout.quantize)};
 }
 }  // namespace hb

@@ -55,8 +55,9 @@ class BvhVariant final : public Variant {
 #include "variants/registry.h"
 
 namespace hb {
-/// The options every composition accepts ("kernel").
-std::vector<VariantOption> bvh_variant_options();
+/// The options a composition accepts: every one "kernel", "leaf" and
+/// "width", those with quantized nodes also "quant_frame".
+std::vector<VariantOption> bvh_variant_options(bool quantized);
 
 /// The registry entry of a composition; it uses θ exactly when it is over segments.
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c);

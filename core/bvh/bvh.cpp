@@ -25,6 +25,7 @@ uint64_t BvhOf<W>::hash() const {
   fnv_vec(h, obb_nodes);
   if (!obb4_nodes.empty()) fnv_vec(h, obb4_nodes);  // 4-wide hierarchies keep their hashes
   fnv_vec(h, quant_nodes);
+  if (!framed_quant_nodes.empty()) fnv_vec(h, framed_quant_nodes);  // other layouts keep their hashes
   fnv_vec(h, leaf_refs);
   if (!leaf_boxes.empty()) fnv_vec(h, leaf_boxes);  // the paper's layouts keep their hashes
   fnv_vec(h, curve_ids);

@@ -18,7 +18,7 @@ namespace hb {
 /// Bytes by category (Figure 4's colours), all read by traversal.
 struct MemoryBytes {
   uint64_t aabb = 0;    ///< AABB node array
-  uint64_t quant = 0;   ///< quantized node array
+  uint64_t quant = 0;   ///< quantized node arrays
   uint64_t obb = 0;     ///< OBB node array
   uint64_t leaf = 0;    ///< SegmentRef array (the leaves), and boxed leaves' codes
   uint64_t curves = 0;  ///< the curves, 64 B each, and their model indices, 4 B each
@@ -53,6 +53,9 @@ struct BvhOf {
   /// (NodeType::obb4); a W = 4 hierarchy keeps this empty.
   std::vector<OBBNode<4>> obb4_nodes;
   std::vector<QuantNode<W>> quant_nodes;
+  /// Quantized nodes with their own frames (NodeType::quant_framed), in a
+  /// hierarchy written with LayoutConfig::framed_quant instead of quant_nodes.
+  std::vector<FramedQuantNode<W>> framed_quant_nodes;
   /// The leaves' references (curve fields index `curves`), then
   /// kLeafRefPadding copies of the last one, which traversal's prefetch reads.
   std::vector<SegmentRef> leaf_refs;
@@ -74,7 +77,7 @@ struct BvhOf {
   MemoryBytes memory() const {
     MemoryBytes m;
     m.aabb = aabb_nodes.size() * sizeof(AABBNode<W>);
-    m.quant = quant_nodes.size() * sizeof(QuantNode<W>);
+    m.quant = quant_nodes.size() * sizeof(QuantNode<W>) + framed_quant_nodes.size() * sizeof(FramedQuantNode<W>);
     m.obb = obb_nodes.size() * sizeof(OBBNode<W>) + obb4_nodes.size() * sizeof(OBBNode<4>);
     m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);

@@ -14,6 +14,7 @@ enum class NodeType : uint8_t {
   leaf = 3,   ///< run of SegmentRefs in the leaf array
   empty = 4,  ///< unused child slot
   obb4 = 5,   ///< OBBNode4 in an 8-wide hierarchy: an OBB node of at most four children (224 B)
+  quant_framed = 6,  ///< FramedQuantNode, a quantized node with its own frame (80 B; 136 B 8-wide)
 };
 
 /// Bit layout (low to high):

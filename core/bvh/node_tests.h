@@ -179,6 +179,20 @@ ChildHits<W> intersect_children_scalar(const QuantNode<W>& n, const Box3f& frame
   return h;
 }
 
+/// A framed quantized node (its frame is its own); `boxes` as above.
+template <int W>
+ChildHits<W> intersect_children_scalar(const FramedQuantNode<W>& n, const RayPrecomp& r, float tfar,
+                                       DecodedBoxes<W>& boxes) {
+  ChildHits<W> h;
+  for (int i = 0; i < W; ++i) {
+    if (n.q.child[i].is_empty()) continue;
+    const Box3f b = decode_child_box(n, i);
+    for (int a = 0; a < 3; ++a) boxes.b[a][i] = b.lower[a], boxes.b[3 + a][i] = b.upper[a];
+    if (detail::slab_box(r, b, tfar, h.entry[i])) h.mask |= 1 << i;
+  }
+  return h;
+}
+
 // ---- OBB nodes: the ray taken into each child's unit-box space ---------------
 
 /// `unit`, when given, receives the ray in every live child's unit box.
@@ -278,6 +292,41 @@ inline constexpr bool kSimdNodes = true;
   return h;
 }
 
+[[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const FramedQuantNode<4>& n, const RayPrecomp& r,
+                                                                   float tfar, DecodedBoxes<4>& boxes) {
+  // decode_framed(start, step, q) = fma(q, step, start), lower and upper alike.
+  auto decode = [&](const uint8_t* codes, int a) {
+    const __m128 v = _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(codes))));
+    return _mm_fmadd_ps(v, _mm_set1_ps(n.step[a]), _mm_set1_ps(n.start[a]));
+  };
+  const QuantNode<4>& q = n.q;
+  const __m128 lx = decode(q.lower_x, 0), ux = decode(q.upper_x, 0), ly = decode(q.lower_y, 1);
+  const __m128 uy = decode(q.upper_y, 1), lz = decode(q.lower_z, 2), uz = decode(q.upper_z, 2);
+  ChildHits<4> h;
+  h.mask = detail::slab_boxes4(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(q.child);
+  _mm_store_ps(boxes.b[0], lx), _mm_store_ps(boxes.b[1], ly), _mm_store_ps(boxes.b[2], lz);
+  _mm_store_ps(boxes.b[3], ux), _mm_store_ps(boxes.b[4], uy), _mm_store_ps(boxes.b[5], uz);
+  return h;
+}
+
+[[gnu::always_inline]] inline ChildHits<8> intersect_children_simd(const FramedQuantNode<8>& n, const RayPrecomp& r,
+                                                                   float tfar, DecodedBoxes<8>& boxes) {
+  // As the 4-wide test, eight codes per load.
+  auto decode = [&](const uint8_t* codes, int a) {
+    const __m256 v =
+        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(codes))));
+    return _mm256_fmadd_ps(v, _mm256_set1_ps(n.step[a]), _mm256_set1_ps(n.start[a]));
+  };
+  const QuantNode<8>& q = n.q;
+  const __m256 lx = decode(q.lower_x, 0), ux = decode(q.upper_x, 0), ly = decode(q.lower_y, 1);
+  const __m256 uy = decode(q.upper_y, 1), lz = decode(q.lower_z, 2), uz = decode(q.upper_z, 2);
+  ChildHits<8> h;
+  h.mask = detail::slab_boxes8(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & detail::live_children(q.child);
+  _mm256_store_ps(boxes.b[0], lx), _mm256_store_ps(boxes.b[1], ly), _mm256_store_ps(boxes.b[2], lz);
+  _mm256_store_ps(boxes.b[3], ux), _mm256_store_ps(boxes.b[4], uy), _mm256_store_ps(boxes.b[5], uz);
+  return h;
+}
+
 [[gnu::always_inline]] inline ChildHits<4> intersect_children_simd(const OBBNode4& n, const RayPrecomp& r, float tfar,
                                                                    UnitRays4* unit = nullptr) {
   const __m128 ox = _mm_set1_ps(r.ray.org.x), oy = _mm_set1_ps(r.ray.org.y), oz = _mm_set1_ps(r.ray.org.z);
@@ -330,6 +379,11 @@ template <int W>
 ChildHits<W> intersect_children_simd(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
                                      DecodedBoxes<W>& boxes) {
   return intersect_children_scalar(n, frame, r, tfar, boxes);
+}
+template <int W>
+ChildHits<W> intersect_children_simd(const FramedQuantNode<W>& n, const RayPrecomp& r, float tfar,
+                                     DecodedBoxes<W>& boxes) {
+  return intersect_children_scalar(n, r, tfar, boxes);
 }
 template <int W>
 ChildHits<W> intersect_children_simd(const OBBNode<W>& n, const RayPrecomp& r, float tfar,

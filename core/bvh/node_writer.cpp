@@ -44,6 +44,7 @@ class Writer {
     if constexpr (W == 8)
       if (n.oriented && n.child_count <= 4) return write_obb<4>(n, bvh_.obb4_nodes, NodeType::obb4);
     if (n.oriented) return write_obb<W>(n, bvh_.obb_nodes, NodeType::obb);
+    if (layout_.quantize && !parent_uses_obb && layout_.framed_quant) return write_framed_quant(n);
     if (layout_.quantize && !parent_uses_obb) {
       uint64_t id = bvh_.quant_nodes.size();
       bvh_.quant_nodes.emplace_back();
@@ -106,6 +107,32 @@ class Writer {
     }
     nodes[id] = node;
     return NodeRef::node(type, id);
+  }
+
+  /// A quantized node with its own frame: the grid over the union of its
+  /// children's boxes, each child coded in it and written with its box as decoded.
+  NodeRef write_framed_quant(const BuildNode& n) {
+    const uint64_t id = bvh_.framed_quant_nodes.size();
+    bvh_.framed_quant_nodes.emplace_back();
+    FramedQuantNode<W> node{};
+    Box3f all;
+    for (int i = 0; i < n.child_count; ++i) all.extend(n.child[i].aabb);
+    for (int a = 0; a < 3; ++a) node.start[a] = all.lower[a], node.step[a] = framed_step(all.lower[a], all.upper[a]);
+    uint8_t* lower[3] = {node.q.lower_x, node.q.lower_y, node.q.lower_z};
+    uint8_t* upper[3] = {node.q.upper_x, node.q.upper_y, node.q.upper_z};
+    for (int i = 0; i < W; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        if (i >= n.child_count) {  // empty slot: lower above upper
+          lower[a][i] = 255, upper[a][i] = 0;
+          continue;
+        }
+        lower[a][i] = encode_lower(node.start[a], node.step[a], n.child[i].aabb.lower[a]);
+        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], n.child[i].aabb.upper[a]);
+      }
+      node.q.child[i] = i < n.child_count ? write(n.child[i], false, decode_child_box(node, i)) : NodeRef{};
+    }
+    bvh_.framed_quant_nodes[id] = node;
+    return NodeRef::node(NodeType::quant_framed, id);
   }
 
   const BuildTree& tree_;
@@ -178,6 +205,7 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.obb_nodes.shrink_to_fit();
   bvh.obb4_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
+  bvh.framed_quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
   bvh.leaf_boxes.shrink_to_fit();
   store_curves_in_leaf_order(bvh);

@@ -12,6 +12,9 @@ namespace hb {
 struct LayoutConfig {
   /// Store AABB nodes whose parent is an AABB node quantized (Algorithm 2).
   bool quantize = false;
+  /// Quantized nodes keep their own frame (FramedQuantNode, our extension)
+  /// instead of the parent's box (the paper's); only with `quantize`.
+  bool framed_quant = false;
   /// Give every segment a box in its leaf's frame (leaf_boxes.h), our
   /// extension; the paper's leaves hold references only.
   LeafLayout leaf = LeafLayout::refs;

@@ -70,6 +70,20 @@ using QuantNode4 = QuantNode<4>;
 static_assert(sizeof(QuantNode4) == 56, "Padding issue? The paper's quantized node is 56 B");
 static_assert(sizeof(QuantNode<8>) == 112);
 
+/// Quantized AABB node with its own frame, our extension (the layout of
+/// Embree's quantized BVH8 nodes, bvh_node_qaabb.h): the paper's node plus
+/// the origin and step of its grid, 24 B more (80 B for W = 4, 136 B for
+/// W = 8). Every coordinate, lower or upper, decodes as start + q·step
+/// (decode_framed), so traversal carries no frame for it and its children
+/// are coded in the union of their own boxes, not in what the parent kept.
+template <int W>
+struct alignas(8) FramedQuantNode {
+  QuantNode<W> q;  ///< the paper's node: the children's codes and references
+  float start[3];  ///< the grid's origin, per axis
+  float step[3];   ///< one code's width, per axis: start + 255·step ≥ the node's upper bound
+};
+static_assert(sizeof(FramedQuantNode<4>) == 80 && sizeof(FramedQuantNode<8>) == 136);
+
 /// Decoding of 8-bit coordinates on the frame [lo, hi] of one axis with 255
 /// steps. Lower bounds count up from lo and upper bounds down from hi, so q = 0
 /// decodes to exactly lo and q = 255 to exactly hi: a conservative code always
@@ -95,6 +109,33 @@ inline uint8_t encode_upper(float hi, float step, float v) {
   while (q < 255 && decode_upper(hi, step, uint8_t(q)) < v) ++q;
   while (q > 0 && decode_upper(hi, step, uint8_t(q - 1)) >= v) --q;
   return uint8_t(q);
+}
+
+/// A framed node's coordinate: start + q·step in one rounding (std::fma, as vfmadd).
+inline float decode_framed(float start, float step, uint8_t q) { return std::fma(float(q), step, start); }
+/// The smallest q whose decode_framed is ≥ v (v ≤ start + 255·step).
+inline uint8_t encode_framed_upper(float start, float step, float v) {
+  if (!(step > 0.0f)) return 0;
+  int q = std::clamp(int(std::ceil((v - start) / step)), 0, 255);
+  while (q < 255 && decode_framed(start, step, uint8_t(q)) < v) ++q;
+  while (q > 0 && decode_framed(start, step, uint8_t(q - 1)) >= v) --q;
+  return uint8_t(q);
+}
+/// A framed node's grid over [lo, hi] on one axis: start lo and the smallest
+/// step found whose code 255 reaches hi.
+inline float framed_step(float lo, float hi) {
+  float step = (hi - lo) * (1.0f / 255.0f);
+  while (decode_framed(lo, step, 255) < hi && std::isfinite(step)) step = std::nextafter(step, INFINITY);
+  return step;
+}
+
+/// Child i's box as a framed node codes it.
+template <int W>
+Box3f decode_child_box(const FramedQuantNode<W>& n, int i) {
+  auto d = [&](int a, uint8_t q) { return decode_framed(n.start[a], n.step[a], q); };
+  const QuantNode<W>& q = n.q;
+  return {{d(0, q.lower_x[i]), d(1, q.lower_y[i]), d(2, q.lower_z[i])},
+          {d(0, q.upper_x[i]), d(1, q.upper_y[i]), d(2, q.upper_z[i])}};
 }
 
 /// Child i's box decoded in the node's frame `frame` (the node's own box).

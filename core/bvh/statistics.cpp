@@ -43,16 +43,12 @@ struct Walker {
         return d + 1;
       }
       case NodeType::quant: {
-        ++s.quant_nodes;
-        s.sah_cost += costs.aabb_node * area;
         const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
-        unsigned d = 0;
-        for (int i = 0; i < W; ++i) {
-          if (n.child[i].is_empty()) continue;
-          Box3f b = decode_child_box(n, i, box);
-          d = std::max(d, walk(n.child[i], b, b.half_area()));
-        }
-        return d + 1;
+        return walk_quant(n, area, [&](int i) { return decode_child_box(n, i, box); });
+      }
+      case NodeType::quant_framed: {
+        const FramedQuantNode<W>& n = bvh.framed_quant_nodes[ref.index()];
+        return walk_quant(n.q, area, [&](int i) { return decode_child_box(n, i); });
       }
       case NodeType::obb:
         return walk_obb(bvh.obb_nodes[ref.index()], area);
@@ -60,6 +56,20 @@ struct Walker {
         return walk_obb(bvh.obb4_nodes[ref.index()], area);
     }
     return 0;
+  }
+
+  /// A quantized node, its child boxes as `decode(i)` gives them.
+  template <class Decode>
+  unsigned walk_quant(const QuantNode<W>& n, double area, Decode decode) {
+    ++s.quant_nodes;
+    s.sah_cost += costs.aabb_node * area;
+    unsigned d = 0;
+    for (int i = 0; i < W; ++i) {
+      if (n.child[i].is_empty()) continue;
+      const Box3f b = decode(i);
+      d = std::max(d, walk(n.child[i], b, b.half_area()));
+    }
+    return d + 1;
   }
 
   template <int N>

@@ -140,12 +140,16 @@ static_assert(traversal_stack_size(4) >= 3 * 64 + 1 && traversal_stack_size(8) >
 
 namespace detail {
 
-/// The loop of traverse(), for hierarchies with (Quant) or without quantized
-/// nodes, and with boxed leaves (Leaf) or the paper's: only those keep frames,
-/// so the others skip all work for them. It descends into the nearest child
+/// Where a hierarchy's quantized nodes find their frame: it has none, or the
+/// paper's (the parent's box, carried on the stack), or framed ones (in the node).
+enum class QuantFrames { none, parent, own };
+
+/// The loop of traverse(), for hierarchies by their quantized nodes (Quant)
+/// and with boxed leaves (Leaf) or the paper's: only the paper's quantized
+/// nodes and boxed leaves keep frames, so the others skip all work for them. It descends into the nearest child
 /// directly and pushes the others far to near. A stack entry is 16 bytes;
 /// frames go to a parallel array.
-template <int W, bool Count, bool Simd, bool Quant, LeafLayout Leaf>
+template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf>
 void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   if (bvh.root.is_empty() || !r.valid()) return;
   constexpr bool Boxes = Leaf != LeafLayout::refs;
@@ -154,7 +158,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   // before they are popped: where a reference's node begins, by type (for a
   // leaf, its codes or references), without a branch.
   // Indexed by the reference's type (0 … 7; obb4 only in 8-wide hierarchies,
-  // empty and the unused types never pushed).
+  // empty and the unused type never pushed).
   const char* const base[8] = {reinterpret_cast<const char*>(bvh.aabb_nodes.data()),
                                reinterpret_cast<const char*>(bvh.obb_nodes.data()),
                                reinterpret_cast<const char*>(bvh.quant_nodes.data()),
@@ -162,12 +166,12 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
                                      : reinterpret_cast<const char*>(bvh.leaf_refs.data()),
                                nullptr,
                                reinterpret_cast<const char*>(bvh.obb4_nodes.data()),
-                               nullptr,
+                               reinterpret_cast<const char*>(bvh.framed_quant_nodes.data()),
                                nullptr};
   static constexpr unsigned kShift[8] = {3, 3, 3, 7, 3, 3, 3, 3};
   static constexpr unsigned kStride[8] = {sizeof(AABBNode<W>), sizeof(OBBNode<W>), sizeof(QuantNode<W>),
                                           Boxes ? kCodeBytes : unsigned(sizeof(SegmentRef)), 0,
-                                          sizeof(OBBNode<4>), 0, 0};
+                                          sizeof(OBBNode<4>), sizeof(FramedQuantNode<W>), 0};
   // One line more the same way, for every type alike (so without a branch):
   // 192 bytes on, the last line of a 4-wide OBB node (past the end of the
   // smaller nodes, and at width 8 the line asked for below), and a boxed
@@ -175,9 +179,9 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   // without nodes has no array to offset.
   const uintptr_t base_more[8] = {
       uintptr_t(base[0]) + 192, uintptr_t(base[1]) + 192, uintptr_t(base[2]) + 192,
-      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192), 0, uintptr_t(base[5]) + 192, 0, 0};
+      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192), 0, uintptr_t(base[5]) + 192, uintptr_t(base[6]) + 192, 0};
   static constexpr unsigned kStrideMore[8] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(SegmentRef)),
-                                              0, kStride[5], 0, 0};
+                                              0, kStride[5], kStride[6], 0};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
     const unsigned t = unsigned(c.bits & 7u);  // empty children are never pushed
     const char* p = base[t] + (c.bits >> kShift[t]) * kStride[t];
@@ -191,7 +195,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     if constexpr (W == 8) __builtin_prefetch(p + 192);
   };
   auto needs_frame = [](NodeRef c) {
-    return (Quant && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
+    return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
   const Curve* curves = bvh.curves->data();
   const unsigned largest_leaf = bvh.largest_leaf;
@@ -215,9 +219,11 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   for (;;) {
     const float tfar = std::min(r.ray.tfar, hit.t);
     f.n = 0;
-    // On the type's low two bits: obb4 (5) goes with obb (1), and a
-    // reference here is never empty (4), so four cases, as before obb4.
+    // On the type's low two bits: obb4 (5) goes with obb (1), quant_framed
+    // (6) with quant (2), and a reference here is never empty (4), so four
+    // cases, as before obb4.
     static_assert((unsigned(NodeType::obb4) & 3u) == unsigned(NodeType::obb) && unsigned(NodeType::empty) == 4);
+    static_assert((unsigned(NodeType::quant_framed) & 3u) == unsigned(NodeType::quant));
     assert(!ref.is_empty() && (W == 8 || ref.type() != NodeType::obb4));
     switch (NodeType(ref.bits & 3u)) {
       case NodeType::aabb: {
@@ -228,7 +234,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           int i = __builtin_ctz(m);
           f.ref[f.n] = n.child[i];
           f.entry[f.n] = h.entry[i];
-          if (Quant && n.child[i].type() == NodeType::quant) f.frame[f.n] = as_frame(n.box(i));
+          if (Quant == QuantFrames::parent && n.child[i].type() == NodeType::quant) f.frame[f.n] = as_frame(n.box(i));
           if (Boxes && n.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, n.box(i)));
           ++f.n;
         }
@@ -236,6 +242,20 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       }
       case NodeType::quant: {
         if constexpr (Count) ++counters.visits_quant;
+        if constexpr (Quant == QuantFrames::own) {
+          // Only boxed leaves need a frame from a framed node.
+          const FramedQuantNode<W>& n = bvh.framed_quant_nodes[ref.index()];
+          DecodedBoxes<W> boxes;
+          ChildHits<W> h = Simd ? intersect_children_simd(n, r, tfar, boxes) : intersect_children_scalar(n, r, tfar, boxes);
+          for (int m = h.mask; m; m &= m - 1) {
+            int i = __builtin_ctz(m);
+            f.ref[f.n] = n.q.child[i];
+            f.entry[f.n] = h.entry[i];
+            if (Boxes && n.q.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, boxes, i));
+            ++f.n;
+          }
+          break;
+        }
         const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
         DecodedBoxes<W> boxes;
         const Box3f own = as_box(frame);
@@ -352,8 +372,13 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
 template <bool Count, bool Simd = true, int W>
 void traverse(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   auto run = [&]<LeafLayout Leaf>() {
-    if (bvh.quant_nodes.empty()) detail::traverse_layout<W, Count, Simd, false, Leaf>(bvh, r, hit, counters);
-    else detail::traverse_layout<W, Count, Simd, true, Leaf>(bvh, r, hit, counters);
+    using detail::QuantFrames;
+    if (!bvh.quant_nodes.empty())
+      detail::traverse_layout<W, Count, Simd, QuantFrames::parent, Leaf>(bvh, r, hit, counters);
+    else if (!bvh.framed_quant_nodes.empty())
+      detail::traverse_layout<W, Count, Simd, QuantFrames::own, Leaf>(bvh, r, hit, counters);
+    else
+      detail::traverse_layout<W, Count, Simd, QuantFrames::none, Leaf>(bvh, r, hit, counters);
   };
   switch (bvh.leaf_layout) {
     case LeafLayout::refs: run.template operator()<LeafLayout::refs>(); break;

@@ -24,7 +24,7 @@ void add_trace(CLI::App& app) {
     VariantParams params;
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
-    std::string hair_accel = "default", max_isa, leaf;
+    std::string hair_accel = "default", max_isa, leaf, quant_frame;
     unsigned width = 0;
     bool packets = false;
   };
@@ -47,6 +47,10 @@ void add_trace(CLI::App& app) {
                   "`hairbench sweep --keys` says more");
   sub->add_option("--width", args->width, "our BVH variants only: children per inner node, 4 (the paper's, the default) or 8")
       ->check(CLI::IsMember({4u, 8u}));
+  sub->add_option("--quant-frame", args->quant_frame,
+                  "quantized variants only: parent (the paper's nodes, coded in the box their parent keeps, the "
+                  "default) or own (our extension: each node stores its own frame, 24 B more)")
+      ->check(CLI::IsMember({"parent", "own"}));
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
@@ -74,6 +78,7 @@ void add_trace(CLI::App& app) {
       p.options["packets"] = args->packets;
       if (!args->leaf.empty()) p.options["leaf"] = args->leaf;
       if (args->width) p.options["width"] = args->width;
+      if (!args->quant_frame.empty()) p.options["quant_frame"] = args->quant_frame;
       v = info.make();
       std::ostringstream what;
       what << "building " << info.name;

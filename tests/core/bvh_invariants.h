@@ -55,6 +55,9 @@ class BvhChecker {
       case NodeType::quant:
         for (NodeRef c : bvh_.quant_nodes[ref.index()].child) collect(c, out);
         return;
+      case NodeType::quant_framed:
+        for (NodeRef c : bvh_.framed_quant_nodes[ref.index()].q.child) collect(c, out);
+        return;
       case NodeType::obb:
         for (NodeRef c : bvh_.obb_nodes[ref.index()].child) collect(c, out);
         return;
@@ -165,6 +168,22 @@ class BvhChecker {
           if (!b.contains(true_box(n.child[i]))) fail("decoded quantized box does not hold its child");
           if (!own_box.contains(b)) fail("decoded quantized box leaves its node's frame");
           walk(n.child[i], false, b, nullptr, i, depth + 1);
+        }
+        return;
+      }
+      case NodeType::quant_framed: {
+        if (!quantized_) fail("quantized node in a full-precision layout");
+        if (parent_obb) fail("quantized node under an OBB node or at the root");
+        if (!bvh_.quant_nodes.empty()) fail("framed and unframed quantized nodes in one hierarchy");
+        const FramedQuantNode<W>& n = bvh_.framed_quant_nodes[ref.index()];
+        count_children(n.q);
+        for (int a = 0; a < 3; ++a)
+          if (!(n.step[a] >= 0.0f)) fail("framed quantized node with a negative step");
+        for (int i = 0; i < W; ++i) {
+          if (n.q.child[i].is_empty()) continue;
+          Box3f b = decode_child_box(n, i);
+          if (!b.contains(true_box(n.q.child[i]))) fail("decoded framed box does not hold its child");
+          walk(n.q.child[i], false, b, nullptr, i, depth + 1);
         }
         return;
       }

@@ -72,9 +72,10 @@ struct Case {
   std::string leaf = "refs";  ///< option "leaf": the paper's leaves, or boxed leaves (leaf_boxes.h)
   unsigned leaf_size = 4;
   unsigned width = 4;         ///< option "width": children per inner node
+  std::string quant_frame = "parent";  ///< option "quant_frame" (quantized variants): "own" for framed nodes
   friend void PrintTo(const Case& c, std::ostream* os) {
     *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ", width " << c.width
-        << ")";
+        << ", quant_frame " << c.quant_frame << ")";
   }
 };
 
@@ -93,7 +94,10 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   // nodes has some of up to four children: the obb4 path is exercised.
   if (W == 8 && obb == ObbPlacement::anywhere && b.obb_nodes.size() + b.obb4_nodes.size() > 8)
     EXPECT_GT(b.obb4_nodes.size(), 0u) << c.variant << " θ " << theta;
-  EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112));
+  EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112) +
+                                b.framed_quant_nodes.capacity() * (W == 4 ? 80 : 136));
+  // Framed quantized nodes replace the paper's, all of them.
+  EXPECT_TRUE(c.quant_frame == "own" ? b.quant_nodes.empty() : b.framed_quant_nodes.empty());
   EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
   const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
@@ -122,7 +126,7 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   }
   EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
   EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size() + b.obb4_nodes.size());
-  EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size());
+  EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size() + b.framed_quant_nodes.size());
 }
 
 class VariantTest : public ::testing::TestWithParam<Case> {};
@@ -140,6 +144,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     p.leaf_size = c.leaf_size;
     p.options["leaf"] = c.leaf;
     p.options["width"] = c.width;
+    if (c.quant_frame != "parent") p.options["quant_frame"] = c.quant_frame;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -215,8 +220,23 @@ std::vector<Case> cases(bool exact, std::initializer_list<const char*> scenes, c
   return out;
 }
 
+/// Of those, the variants with quantized nodes, with framed ones (quant_frame "own").
+std::vector<Case> framed_cases(std::initializer_list<const char*> scenes, const char* leaf = "refs",
+                               unsigned leaf_size = 4, unsigned width = 4) {
+  std::vector<Case> out;
+  for (Case c : cases(true, scenes, leaf, leaf_size, width)) {
+    const auto& options = find_variant(c.variant).options;
+    if (std::none_of(options.begin(), options.end(), [](const VariantOption& o) { return o.key == "quant_frame"; }))
+      continue;
+    c.quant_frame = "own";
+    out.push_back(c);
+  }
+  return out;
+}
+
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   std::string n = i.param.variant + "_" + i.param.scene;
+  if (i.param.quant_frame != "parent") n += "_framed";
   if (i.param.leaf != "refs") n += "_" + i.param.leaf + std::to_string(i.param.leaf_size);
   if (i.param.width != 4) n += "_w" + std::to_string(i.param.width);
   std::replace(n.begin(), n.end(), '-', '_');
@@ -236,6 +256,11 @@ INSTANTIATE_TEST_SUITE_P(Wide, VariantTest, ::testing::ValuesIn(cases(true, {"ra
 INSTANTIATE_TEST_SUITE_P(WideLeaf1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "refs", 1, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideBoxedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "fur"}, "boxes", 8, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideOrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
+// Quantized nodes with their own frames (option quant_frame "own"), with each kind of leaf and width.
+INSTANTIATE_TEST_SUITE_P(FramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "wavy", "curly", "fur"})), case_name);
+INSTANTIATE_TEST_SUITE_P(FramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"random", "fur"}, "boxes", 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideFramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideFramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"curly"}, "boxes", 8, 8)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
@@ -366,19 +391,23 @@ TEST(Variants, UnknownNameListsTheKnownOnes) {
 TEST(Variants, BuildRefusesOptionValuesOutsideTheirChoices) {
   // What a sweep config refuses as it is read, a build refuses too (trace, demo, tests).
   const std::pair<const char*, nlohmann::json> bad[] = {
-      {"width", 6}, {"width", "8"}, {"leaf", "cubes"}, {"kernel", "fast"}};
+      {"width", 6}, {"width", "8"}, {"leaf", "cubes"}, {"kernel", "fast"}, {"quant_frame", "node"}};
   auto curves = std::make_shared<const std::vector<Curve>>(test::random_hair(50, 3));
-  for (const auto& [key, value] : bad) {
+  auto refused = [&](const char* variant, const char* key, const nlohmann::json& value) {
     VariantParams p;
     p.options[key] = value;
-    std::unique_ptr<Variant> v = find_variant("woop-b").make();
+    std::unique_ptr<Variant> v = find_variant(variant).make();
     try {
       v->build(curves, p);
-      ADD_FAILURE() << key << " = " << value.dump() << " was accepted";
+      ADD_FAILURE() << variant << ": " << key << " = " << value.dump() << " was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("option ") + key), std::string::npos) << e.what();
     }
-  }
+  };
+  for (const char* variant : {"woop-b", "quant-b"})
+    for (const auto& [key, value] : bad) refused(variant, key, value);
+  // A variant without quantized nodes takes no quant_frame at all.
+  refused("woop-b", "quant_frame", "own");
 }
 
 TEST(Variants, HybridPoliciesReallyUseOrientedBoxes) {
