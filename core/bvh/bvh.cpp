@@ -27,6 +27,7 @@ uint64_t BvhOf<W>::hash() const {
   fnv_vec(h, quant_nodes);
   if (!framed_quant_nodes.empty()) fnv_vec(h, framed_quant_nodes);  // other layouts keep their hashes
   fnv_vec(h, leaf_refs);
+  if (!leaf_refs32.empty()) fnv_vec(h, leaf_refs32);
   if (!leaf_boxes.empty()) fnv_vec(h, leaf_boxes);  // the paper's layouts keep their hashes
   fnv_vec(h, curve_ids);
   fnv(h, &root, sizeof root);

@@ -20,7 +20,7 @@ struct MemoryBytes {
   uint64_t aabb = 0;    ///< AABB node array
   uint64_t quant = 0;   ///< quantized node arrays
   uint64_t obb = 0;     ///< OBB node array
-  uint64_t leaf = 0;    ///< SegmentRef array (the leaves), and boxed leaves' codes
+  uint64_t leaf = 0;    ///< segment references (the leaves), and boxed leaves' codes
   uint64_t curves = 0;  ///< the curves, 64 B each, and their model indices, 4 B each
   /// A hierarchy whose split by node type is not known (Embree's): all of it
   /// here, the four node categories above left at 0. Ours keep this 0.
@@ -57,8 +57,11 @@ struct BvhOf {
   /// hierarchy written with LayoutConfig::framed_quant instead of quant_nodes.
   std::vector<FramedQuantNode<W>> framed_quant_nodes;
   /// The leaves' references (curve fields index `curves`), then
-  /// kLeafRefPadding copies of the last one, which traversal's prefetch reads.
+  /// kLeafRefPadding copies of the last one, which traversal's prefetch reads:
+  /// in leaf_refs for the paper's leaves, in leaf_refs32 for boxed ones (the
+  /// other stays empty).
   std::vector<SegmentRef> leaf_refs;
+  std::vector<SegmentRef32> leaf_refs32;
   LeafLayout leaf_layout = LeafLayout::refs;
   /// Boxed leaves only (leaf_boxes.h): leaf_code_bytes per reference, a
   /// leaf's at that times leaf_first, structure of arrays; 16 bytes of
@@ -79,10 +82,13 @@ struct BvhOf {
     m.aabb = aabb_nodes.size() * sizeof(AABBNode<W>);
     m.quant = quant_nodes.size() * sizeof(QuantNode<W>) + framed_quant_nodes.size() * sizeof(FramedQuantNode<W>);
     m.obb = obb_nodes.size() * sizeof(OBBNode<W>) + obb4_nodes.size() * sizeof(OBBNode<4>);
-    m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_boxes.size();
+    m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_refs32.size() * sizeof(SegmentRef32) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;
   }
+  /// Reference i of the leaf array, padding included, whichever width it is stored in.
+  SegmentRef leaf_ref(uint64_t i) const { return leaf_refs32.empty() ? leaf_refs[i] : leaf_refs32[i].ref(); }
+  uint64_t leaf_ref_count() const { return leaf_refs.size() + leaf_refs32.size(); }
   /// The model's index of curve i of `curves`.
   uint32_t model_curve(uint32_t i) const { return curve_ids[i]; }
   /// FNV-1a over the node arrays, the leaf array, the curve order and the root

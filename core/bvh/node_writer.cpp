@@ -209,6 +209,16 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.leaf_refs.shrink_to_fit();
   bvh.leaf_boxes.shrink_to_fit();
   store_curves_in_leaf_order(bvh);
+  if (layout.leaf != LeafLayout::refs) {
+    // Boxed leaves keep their references in 32 bits: half the bytes a leaf visit reads for them.
+    if (bvh.curves->size() > SegmentRef32::kCurveLimit)
+      throw Error("boxed leaves store 32-bit segment references, for at most " +
+                  std::to_string(SegmentRef32::kCurveLimit) + " curves; this model has " +
+                  std::to_string(bvh.curves->size()));
+    bvh.leaf_refs32.reserve(bvh.leaf_refs.size());
+    for (SegmentRef r : bvh.leaf_refs) bvh.leaf_refs32.push_back(SegmentRef32::from(r));
+    std::vector<SegmentRef>().swap(bvh.leaf_refs);  // its allocation freed, not only emptied
+  }
   return bvh;
 }
 

@@ -175,12 +175,17 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
   // One line more the same way, for every type alike (so without a branch):
   // 192 bytes on, the last line of a 4-wide OBB node (past the end of the
   // smaller nodes, and at width 8 the line asked for below), and a boxed
-  // leaf's first line of references. As addresses, not pointers: a type
-  // without nodes has no array to offset.
+  // leaf's first line of (32-bit) references. As addresses, not pointers: a
+  // type without nodes has no array to offset.
+  using LeafRef = std::conditional_t<Boxes, SegmentRef32, SegmentRef>;
+  const LeafRef* const leaf_refs = [&] {
+    if constexpr (Boxes) return bvh.leaf_refs32.data();
+    else return bvh.leaf_refs.data();
+  }();
   const uintptr_t base_more[8] = {
       uintptr_t(base[0]) + 192, uintptr_t(base[1]) + 192, uintptr_t(base[2]) + 192,
-      uintptr_t(bvh.leaf_refs.data()) + (Boxes ? 0 : 192), 0, uintptr_t(base[5]) + 192, uintptr_t(base[6]) + 192, 0};
-  static constexpr unsigned kStrideMore[8] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(SegmentRef)),
+      uintptr_t(leaf_refs) + (Boxes ? 0 : 192), 0, uintptr_t(base[5]) + 192, uintptr_t(base[6]) + 192, 0};
+  static constexpr unsigned kStrideMore[8] = {kStride[0], kStride[1], kStride[2], unsigned(sizeof(LeafRef)),
                                               0, kStride[5], kStride[6], 0};
   auto prefetch_node = [&](NodeRef c) __attribute__((always_inline)) {
     const unsigned t = unsigned(c.bits & 7u);  // empty children are never pushed
@@ -281,14 +286,17 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           ++counters.visits_leaf;
           counters.segment_tests += ref.leaf_count();
         }
-        const SegmentRef* refs = bvh.leaf_refs.data() + ref.leaf_first();
+        const LeafRef* refs = leaf_refs + ref.leaf_first();
         const unsigned count = ref.leaf_count();
         auto test = [&](unsigned k) __attribute__((always_inline)) {
-          const RayCurve rc = to_ray_space(r, curves[refs[k].curve()]);
+          SegmentRef own;
+          if constexpr (Boxes) own = refs[k].ref();
+          else own = refs[k];
+          const RayCurve rc = to_ray_space(r, curves[own.curve()]);
           // The hull cull, except behind oriented leaf boxes, which leave it
           // little to cull (without it there: −2 % instructions, +3–7 % MRPS).
-          if (Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, refs[k], std::min(r.ray.tfar, hit.t))) return;
-          const SegmentRef seg = refs[k].with_curve(bvh.model_curve(uint32_t(refs[k].curve())));
+          if (Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
+          const SegmentRef seg = own.with_curve(bvh.model_curve(uint32_t(own.curve())));
           unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
                                  : intersect_segment(r, rc, seg, bvh.levels, hit);
           if constexpr (Count) counters.piece_tests += pieces;

@@ -41,6 +41,21 @@ struct SegmentRef {
 };
 static_assert(sizeof(SegmentRef) == 8);
 
+/// A SegmentRef in 32 bits, its layout for curve indices below 2^27: what
+/// boxed leaves store (our extension; the paper's leaves keep 64 bits).
+struct SegmentRef32 {
+  uint32_t bits = 0;
+
+  static constexpr uint64_t kCurveLimit = uint64_t(1) << 27;
+  static constexpr SegmentRef32 from(SegmentRef r) {
+    assert(r.curve() < kCurveLimit);
+    return SegmentRef32{uint32_t(r.bits)};
+  }
+  constexpr SegmentRef ref() const { return SegmentRef{bits}; }
+  constexpr uint64_t curve() const { return bits >> 5; }
+};
+static_assert(sizeof(SegmentRef32) == 4);
+
 /// Algorithm 1 (FINDSUBD): the level s at which every segment of a uniform
 /// 2^s split has d_max ≤ θ, capped at max_level. Splits at the midpoint, so the
 /// result is the depth of the deepest recursion, as in the paper.

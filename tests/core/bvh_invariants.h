@@ -47,7 +47,7 @@ class BvhChecker {
   void collect(NodeRef ref, std::vector<SegmentRef>& out) const {
     switch (ref.type()) {
       case NodeType::leaf:
-        for (unsigned k = 0; k < ref.leaf_count(); ++k) out.push_back(bvh_.leaf_refs[ref.leaf_first() + k]);
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) out.push_back(bvh_.leaf_ref(ref.leaf_first() + k));
         return;
       case NodeType::aabb:
         for (NodeRef c : bvh_.aabb_nodes[ref.index()].child) collect(c, out);
@@ -138,11 +138,11 @@ class BvhChecker {
         if (ref.leaf_count() > bvh_.largest_leaf)
           fail("leaf of " + std::to_string(ref.leaf_count()) + " references, beyond largest_leaf");
         // Traversal's prefetch reads 16 references from a leaf's first at most.
-        if (ref.leaf_first() + 1 + kLeafRefPadding > bvh_.leaf_refs.size())
+        if (ref.leaf_first() + 1 + kLeafRefPadding > bvh_.leaf_ref_count())
           fail("a leaf's prefetch would read past the references' padding");
         rep_.largest_leaf = std::max(rep_.largest_leaf, ref.leaf_count());
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
-          const SegmentRef r = bvh_.leaf_refs[ref.leaf_first() + k];
+          const SegmentRef r = bvh_.leaf_ref(ref.leaf_first() + k);
           rep_.leaf_prims.push_back(r.with_curve(bvh_.model_curve(uint32_t(r.curve()))).bits);
         }
         return;

@@ -98,14 +98,15 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
                                 b.framed_quant_nodes.capacity() * (W == 4 ? 80 : 136));
   // Framed quantized nodes replace the paper's, all of them.
   EXPECT_TRUE(c.quant_frame == "own" ? b.quant_nodes.empty() : b.framed_quant_nodes.empty());
-  EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_boxes.capacity());
+  EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_refs32.capacity() * 4 + b.leaf_boxes.capacity());
+  // The paper's leaves keep 64-bit references, boxed ones 32-bit references.
+  EXPECT_TRUE(c.leaf == "refs" ? b.leaf_refs32.empty() : b.leaf_refs.empty());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
   const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
   // The references end in kLeafRefPadding copies of the last (none without leaves).
-  const size_t refs = b.leaf_refs.empty() ? 0 : b.leaf_refs.size() - kLeafRefPadding;
+  const size_t refs = b.leaf_ref_count() == 0 ? 0 : b.leaf_ref_count() - kLeafRefPadding;
   EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * refs + kLeafCodePadding : 0u);
-  if (!b.leaf_refs.empty())
-    for (size_t i = refs; i < b.leaf_refs.size(); ++i) EXPECT_EQ(b.leaf_refs[i], b.leaf_refs[refs - 1]);
+  for (size_t i = refs; i < b.leaf_ref_count(); ++i) EXPECT_EQ(b.leaf_ref(i), b.leaf_ref(refs - 1));
   EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
   // The curves in leaf order: a permutation of the model's, first reached in
   // leaf order.
@@ -120,7 +121,8 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
     EXPECT_EQ((*b.curves)[i].cp[3], (*s.curves)[b.curve_ids[i]].cp[3]);
   }
   uint64_t next = 0;
-  for (SegmentRef ref : b.leaf_refs) {
+  for (uint64_t i = 0; i < b.leaf_ref_count(); ++i) {
+    const SegmentRef ref = b.leaf_ref(i);
     ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
     if (ref.curve() == next) ++next;
   }
@@ -193,10 +195,10 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     bool quantized = c.variant.find("quant") == 0;
     ASSERT_EQ(bv->width(), c.width);
     if (c.width == 8) {
-      EXPECT_TRUE(bv->bvh().aabb_nodes.empty() && bv->bvh().leaf_refs.empty()) << "the 4-wide arrays stay empty";
+      EXPECT_TRUE(bv->bvh().aabb_nodes.empty() && bv->bvh().leaf_ref_count() == 0) << "the 4-wide arrays stay empty";
       check_arrays(bv->bvh8(), r, s, expected, obb, quantized, c, theta);
     } else {
-      EXPECT_TRUE(bv->bvh8().aabb_nodes.empty() && bv->bvh8().leaf_refs.empty()) << "the 8-wide arrays stay empty";
+      EXPECT_TRUE(bv->bvh8().aabb_nodes.empty() && bv->bvh8().leaf_ref_count() == 0) << "the 8-wide arrays stay empty";
       check_arrays(bv->bvh(), r, s, expected, obb, quantized, c, theta);
     }
     EXPECT_EQ(r.memory.total(), r.memory.aabb + r.memory.obb + r.memory.quant + r.memory.leaf + r.memory.curves);
