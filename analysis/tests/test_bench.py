@@ -70,6 +70,8 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
         "woop-b-obbs16", '{"kernel":"simd","leaf":"obbs"}', 2)
     assert "woop-b-w8 (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
         "woop-b-w8", '{"kernel":"simd","leaf":"obbs","width":8}', 2)
+    assert "woop-b-fq (leaf size 16, oriented leaf boxes, 8-wide, framed quantized nodes)" in report_with(
+        "woop-b-fq", '{"kernel":"simd","leaf":"obbs","width":8,"quant_frame":"own"}', 2)
 
 
 def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
