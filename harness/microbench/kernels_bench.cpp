@@ -26,6 +26,7 @@ struct NodeScene {
   AABBNode<W> aabb{};
   OBBNode<W> obb{};
   QuantNode<W> quant{};
+  FramedQuantNode<W> framed{};  ///< quant's codes on the grid of `frame`
   Box3f frame{{0, 0, 0}, {1, 1, 1}};
   NodeScene() {
     Rng rng(7, 1);
@@ -43,6 +44,9 @@ struct NodeScene {
       quant.lower_x[c] = quant.lower_y[c] = quant.lower_z[c] = uint8_t(20 * c * 4 / W);
       quant.upper_x[c] = quant.upper_y[c] = quant.upper_z[c] = uint8_t(120 + 30 * c * 4 / W);
     }
+    framed.q = quant;
+    for (int a = 0; a < 3; ++a)
+      framed.start[a] = frame.lower[a], framed.step[a] = framed_step(frame.lower[a], frame.upper[a]);
   }
 };
 template <int W>
@@ -82,18 +86,30 @@ void BM_QuantNode(benchmark::State& state) {
                 : intersect_children_scalar(s.quant, s.frame, r, 1e30f, boxes);
   });
 }
+template <int W, bool Simd>
+void BM_FramedQuantNode(benchmark::State& state) {
+  run_node<W>(state, [](const NodeScene<W>& s, const RayPrecomp& r) {
+    DecodedBoxes<W> boxes;
+    return Simd ? intersect_children_simd(s.framed, r, 1e30f, boxes)
+                : intersect_children_scalar(s.framed, r, 1e30f, boxes);
+  });
+}
 BENCHMARK(BM_AabbNode<4, false>)->Name("node/aabb4/scalar");
 BENCHMARK(BM_AabbNode<4, true>)->Name("node/aabb4/simd");
 BENCHMARK(BM_ObbNode<4, false>)->Name("node/obb4/scalar");
 BENCHMARK(BM_ObbNode<4, true>)->Name("node/obb4/simd");
 BENCHMARK(BM_QuantNode<4, false>)->Name("node/quant4/scalar");
 BENCHMARK(BM_QuantNode<4, true>)->Name("node/quant4/simd");
+BENCHMARK(BM_FramedQuantNode<4, false>)->Name("node/quant-framed4/scalar");
+BENCHMARK(BM_FramedQuantNode<4, true>)->Name("node/quant-framed4/simd");
 BENCHMARK(BM_AabbNode<8, false>)->Name("node/aabb8/scalar");
 BENCHMARK(BM_AabbNode<8, true>)->Name("node/aabb8/simd");
 BENCHMARK(BM_ObbNode<8, false>)->Name("node/obb8/scalar");
 BENCHMARK(BM_ObbNode<8, true>)->Name("node/obb8/simd");
 BENCHMARK(BM_QuantNode<8, false>)->Name("node/quant8/scalar");
 BENCHMARK(BM_QuantNode<8, true>)->Name("node/quant8/simd");
+BENCHMARK(BM_FramedQuantNode<8, false>)->Name("node/quant-framed8/scalar");
+BENCHMARK(BM_FramedQuantNode<8, true>)->Name("node/quant-framed8/simd");
 
 /// A leaf test `test(ray) -> mask` of n segments against rays through the
 /// grid, in the frames of layout Leaf (LeafRay).
@@ -193,19 +209,21 @@ const ModelScene& model_scene() {
 /// `leaf`: the leaf layout option ("refs", the paper's; or "boxes" / "obbs" at leaf size 16);
 /// `width`: children per inner node.
 VariantParams params(const std::string& variant, const std::string& kernel, const std::string& leaf = "refs",
-                     unsigned width = 4) {
+                     unsigned width = 4, const std::string& quant_frame = "") {
   VariantParams p;
   if (find_variant(variant).uses_theta) p.theta = 0.025f;
   if (!kernel.empty()) p.options["kernel"] = kernel;
   if (leaf != "refs") p.options["leaf"] = leaf, p.leaf_size = 16;
   if (width != 4) p.options["width"] = width;
+  if (!quant_frame.empty()) p.options["quant_frame"] = quant_frame;
   return p;
 }
 
-void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, std::string leaf, unsigned width) {
+void BM_Trace(benchmark::State& state, std::string variant, std::string kernel, std::string leaf, unsigned width,
+              std::string quant_frame) {
   const ModelScene& s = model_scene();
   std::unique_ptr<Variant> v = find_variant(variant).make();
-  v->build(s.curves, params(variant, kernel, leaf, width));
+  v->build(s.curves, params(variant, kernel, leaf, width, quant_frame));
   std::vector<Hit> hits(s.rays.size());
   for (auto _ : state) v->trace(s.rays, hits);
   state.SetItemsProcessed(int64_t(state.iterations() * s.rays.size()));
@@ -227,20 +245,25 @@ int register_model_benchmarks() {
   for (const char* v : {"aabb-b", "woop-b", "aabb-bt", "woop-bt", "quant-bt", "embree"}) {
     bool ours = std::string(v) != "embree";
     if (!ours) {
-      benchmark::RegisterBenchmark((std::string("trace/") + v).c_str(), BM_Trace, v, "", "refs", 4u)
+      benchmark::RegisterBenchmark((std::string("trace/") + v).c_str(), BM_Trace, v, "", "refs", 4u, "")
           ->Unit(benchmark::kMillisecond)->UseRealTime();
     } else {
       for (const char* kernel : {"simd", "scalar"})
-        benchmark::RegisterBenchmark((std::string("trace/") + v + "/" + kernel).c_str(), BM_Trace, v, kernel, "refs", 4u)
+        benchmark::RegisterBenchmark((std::string("trace/") + v + "/" + kernel).c_str(), BM_Trace, v, kernel, "refs", 4u, "")
             ->Unit(benchmark::kMillisecond)->UseRealTime();
       // Leaves of up to 16 segments with boxed and with oriented leaf boxes
       // (option leaf), and the latter also 8-wide (option width).
       for (const char* leaf : {"boxes", "obbs"})
         benchmark::RegisterBenchmark((std::string("trace/") + v + "-" + leaf + "16/simd").c_str(), BM_Trace, v, "",
-                                     leaf, 4u)
+                                     leaf, 4u, "")
             ->Unit(benchmark::kMillisecond)->UseRealTime();
-      benchmark::RegisterBenchmark((std::string("trace/") + v + "-w8-obbs16/simd").c_str(), BM_Trace, v, "", "obbs", 8u)
+      benchmark::RegisterBenchmark((std::string("trace/") + v + "-w8-obbs16/simd").c_str(), BM_Trace, v, "", "obbs", 8u,
+                                   "")
           ->Unit(benchmark::kMillisecond)->UseRealTime();
+      // Quant(Bθ) so with quantized nodes that keep their own frame (option quant_frame).
+      if (std::string(v) == "quant-bt")
+        benchmark::RegisterBenchmark("trace/quant-bt-w8-obbs16-framed/simd", BM_Trace, v, "", "obbs", 8u, "own")
+            ->Unit(benchmark::kMillisecond)->UseRealTime();
     }
     benchmark::RegisterBenchmark((std::string("build/") + v).c_str(), BM_Build, v)
         ->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,7 +1,8 @@
 // The SIMD node tests against the scalar reference, 4- and 8-wide: the same
 // children with bit-identical entry distances (and rays in the children's unit
-// boxes), for random nodes and rays, rays in slab planes included; and the
-// occupancy mask: bit i exactly when child i is not an empty slot.
+// boxes), for random nodes and rays, rays in slab planes included; the
+// occupancy mask: bit i exactly when child i is not an empty slot; and the
+// codes of framed quantized nodes, conservative and tight.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -20,7 +21,7 @@ const NodeRef kUsed[] = {NodeRef::node(NodeType::aabb, 0), NodeRef::node(NodeTyp
                          NodeRef::node(NodeType::quant, 12345), NodeRef::leaf(0, 1),
                          NodeRef::leaf((uint64_t(1) << 56) - 1, NodeRef::kMaxLeafSize),
                          // obb4 (5) shares bit 2 with empty (4): the compare must tell them apart.
-                         NodeRef::node(NodeType::obb4, 77)};
+                         NodeRef::node(NodeType::obb4, 77), NodeRef::node(NodeType::quant_framed, 9)};
 constexpr int kUsedCount = int(std::size(kUsed));
 
 template <int W>
@@ -75,6 +76,7 @@ void check_node_tests() {
     const int live = 1 + int(rng.below(W));
     AABBNode<W> aabb{};
     QuantNode<W> quant{};
+    FramedQuantNode<W> framed{};
     OBBNode<W> obb{};
     const Box3f frame = random_box(rng);
     for (int i = 0; i < W; ++i) {
@@ -94,6 +96,10 @@ void check_node_tests() {
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 4; ++k) obb.m[r][k][i] = m[r][k];
     }
+    // Framed: the same codes, on the frame's grid.
+    framed.q = quant;
+    for (int a = 0; a < 3; ++a)
+      framed.start[a] = frame.lower[a], framed.step[a] = framed_step(frame.lower[a], frame.upper[a]);
     const RayPrecomp r(random_ray(rng));
     const float tfar = r.ray.tfar;
     expect_same<W>(intersect_children_simd(aabb, r, tfar), intersect_children_scalar(aabb, r, tfar), trial);
@@ -104,6 +110,15 @@ void check_node_tests() {
       const Box3f a = bs.box(i), b = bc.box(i);
       EXPECT_EQ(std::memcmp(&a, &b, sizeof(Box3f)), 0) << "decoded boxes differ, trial " << trial << " child " << i;
     }
+    DecodedBoxes<W> fs, fc;
+    const ChildHits<W> qf = intersect_children_simd(framed, r, tfar, fs);
+    expect_same<W>(qf, intersect_children_scalar(framed, r, tfar, fc), trial);
+    for (int i = 0; i < live; ++i) {
+      const Box3f a = fs.box(i), b = fc.box(i), c = decode_child_box(framed, i);
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof(Box3f)), 0) << "decoded framed boxes differ, trial " << trial;
+      EXPECT_EQ(std::memcmp(&a, &c, sizeof(Box3f)), 0) << "framed test and decode_child_box differ, trial " << trial;
+    }
+    entered += __builtin_popcount(unsigned(qf.mask));
     UnitRays<W> us, uc;
     const ChildHits<W> os = intersect_children_simd(obb, r, tfar, &us);
     expect_same<W>(os, intersect_children_scalar(obb, r, tfar, &uc), trial);
@@ -122,6 +137,31 @@ void check_node_tests() {
 TEST(NodeTests, SimdEqualsScalarBitForBit4Wide) { check_node_tests<4>(); }
 TEST(NodeTests, SimdEqualsScalarBitForBit8Wide) { check_node_tests<8>(); }
 #endif
+
+// A framed node's grid reaches its upper bound at code 255, and each bound's
+// code is the tightest that holds it: lower codes decode at or below their
+// value (one more would not), upper codes at or above (one less would not).
+TEST(NodeTests, FramedCodesHoldTheirBoundsTightly) {
+  Rng rng(11, 0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const float scale = std::ldexp(1.0f, int(rng.below(40)) - 20);
+    const float lo = rng.uniform(-1, 1) * scale;
+    const float hi = trial % 50 == 0 ? lo : lo + rng.uniform(0, 2) * scale;  // flat axes too
+    const float step = framed_step(lo, hi);
+    ASSERT_GE(step, 0.0f);
+    EXPECT_EQ(decode_framed(lo, step, 0), lo);
+    EXPECT_GE(decode_framed(lo, step, 255), hi) << "trial " << trial;
+    for (int k = 0; k < 8; ++k) {
+      const float v = k == 0 ? lo : (k == 1 ? hi : rng.uniform(lo, hi));
+      const uint8_t l = encode_lower(lo, step, v), u = encode_framed_upper(lo, step, v);
+      EXPECT_LE(decode_framed(lo, step, l), v) << "trial " << trial;
+      EXPECT_GE(decode_framed(lo, step, u), v) << "trial " << trial;
+      if (!(step > 0.0f)) continue;  // a flat axis: every code decodes to lo
+      if (l < 255) EXPECT_GT(decode_framed(lo, step, uint8_t(l + 1)), v) << "trial " << trial;
+      if (u > 0) EXPECT_LT(decode_framed(lo, step, uint8_t(u - 1)), v) << "trial " << trial;
+    }
+  }
+}
 
 }  // namespace
 }  // namespace hb
