@@ -121,15 +121,16 @@ class Writer {
     uint8_t* lower[3] = {node.q.lower_x, node.q.lower_y, node.q.lower_z};
     uint8_t* upper[3] = {node.q.upper_x, node.q.upper_y, node.q.upper_z};
     for (int i = 0; i < W; ++i) {
+      if (i >= n.child_count) {  // empty slot: lower above upper, no child
+        for (int a = 0; a < 3; ++a) lower[a][i] = 255, upper[a][i] = 0;
+        node.q.child[i] = NodeRef{};
+        continue;
+      }
       for (int a = 0; a < 3; ++a) {
-        if (i >= n.child_count) {  // empty slot: lower above upper
-          lower[a][i] = 255, upper[a][i] = 0;
-          continue;
-        }
         lower[a][i] = encode_lower(node.start[a], node.step[a], n.child[i].aabb.lower[a]);
         upper[a][i] = encode_framed_upper(node.start[a], node.step[a], n.child[i].aabb.upper[a]);
       }
-      node.q.child[i] = i < n.child_count ? write(n.child[i], false, decode_child_box(node, i)) : NodeRef{};
+      node.q.child[i] = write(n.child[i], false, decode_child_box(node, i));
     }
     bvh_.framed_quant_nodes[id] = node;
     return NodeRef::node(NodeType::quant_framed, id);

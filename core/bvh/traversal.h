@@ -247,31 +247,30 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
       }
       case NodeType::quant: {
         if constexpr (Count) ++counters.visits_quant;
-        if constexpr (Quant == QuantFrames::own) {
-          // Only boxed leaves need a frame from a framed node.
-          const FramedQuantNode<W>& n = bvh.framed_quant_nodes[ref.index()];
-          DecodedBoxes<W> boxes;
-          ChildHits<W> h = Simd ? intersect_children_simd(n, r, tfar, boxes) : intersect_children_scalar(n, r, tfar, boxes);
-          for (int m = h.mask; m; m &= m - 1) {
-            int i = __builtin_ctz(m);
-            f.ref[f.n] = n.q.child[i];
-            f.entry[f.n] = h.entry[i];
-            if (Boxes && n.q.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, boxes, i));
-            ++f.n;
-          }
-          break;
-        }
-        const QuantNode<W>& n = bvh.quant_nodes[ref.index()];
+        // The paper's node decodes in its frame (the box its parent kept), a
+        // framed one in its own; then the same codes and children either way.
         DecodedBoxes<W> boxes;
-        const Box3f own = as_box(frame);
-        ChildHits<W> h = Simd ? intersect_children_simd(n, own, r, tfar, boxes)
-                           : intersect_children_scalar(n, own, r, tfar, boxes);
+        ChildHits<W> h;
+        const QuantNode<W>* q;
+        if constexpr (Quant == QuantFrames::own) {
+          const FramedQuantNode<W>& n = bvh.framed_quant_nodes[ref.index()];
+          q = &n.q;
+          h = Simd ? intersect_children_simd(n, r, tfar, boxes) : intersect_children_scalar(n, r, tfar, boxes);
+        } else {
+          q = &bvh.quant_nodes[ref.index()];
+          const Box3f own = as_box(frame);
+          h = Simd ? intersect_children_simd(*q, own, r, tfar, boxes)
+                   : intersect_children_scalar(*q, own, r, tfar, boxes);
+        }
         for (int m = h.mask; m; m &= m - 1) {
           int i = __builtin_ctz(m);
-          f.ref[f.n] = n.child[i];
+          f.ref[f.n] = q->child[i];
           f.entry[f.n] = h.entry[i];
-          f.frame[f.n] = Boxes && n.child[i].type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, boxes, i))
-                                                                      : as_frame(boxes.box(i));
+          // A boxed leaf gets the ray in its box; a child of the paper's node
+          // its decoded box, the frame it decodes in if it is quantized
+          // (framed nodes need none).
+          if (Boxes && q->child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, boxes, i));
+          else if constexpr (Quant != QuantFrames::own) f.frame[f.n] = as_frame(boxes.box(i));
           ++f.n;
         }
         break;
@@ -289,9 +288,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
         const LeafRef* refs = leaf_refs + ref.leaf_first();
         const unsigned count = ref.leaf_count();
         auto test = [&](unsigned k) __attribute__((always_inline)) {
-          SegmentRef own;
-          if constexpr (Boxes) own = refs[k].ref();
-          else own = refs[k];
+          const SegmentRef own = refs[k].ref();
           const RayCurve rc = to_ray_space(r, curves[own.curve()]);
           // The hull cull, except behind oriented leaf boxes, which leave it
           // little to cull (without it there: −2 % instructions, +3–7 % MRPS).

@@ -35,6 +35,8 @@ struct SegmentRef {
   constexpr unsigned offset() const { return unsigned(bits) & 7u; }
   /// The same segment of another curve index.
   constexpr SegmentRef with_curve(uint64_t curve) const { return SegmentRef{(curve << 5) | (bits & 31u)}; }
+  /// Itself: what SegmentRef32::ref() gives, so code reads either width alike.
+  constexpr SegmentRef ref() const { return *this; }
   constexpr float u0() const { return float(offset()) / float(1u << level()); }
   constexpr float u1() const { return float(offset() + 1) / float(1u << level()); }
   friend constexpr bool operator==(SegmentRef a, SegmentRef b) { return a.bits == b.bits; }
