@@ -1,7 +1,13 @@
 #include "core/bvh/binned_sah_builder.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
+
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -42,6 +48,50 @@ struct Split {
   bool oriented() const { return kind == hair_space || kind == cluster; }
 };
 
+/// Per-axis SAH bins of an object split: the first `count` bins' bounds and
+/// primitive counts. A bin's bounds are two rows of four floats (x, y, z and a
+/// lane the SSE binning fills with anything), so one SSE min and one max
+/// extend it; they grow as Box3f::extend's, bit for bit.
+struct Bins {
+  unsigned count;
+  alignas(16) float lo[3][kMaxBins][4];
+  alignas(16) float hi[3][kMaxBins][4];
+  uint32_t n[3][kMaxBins];
+
+  explicit Bins(unsigned c) : count(c) {
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    for (int axis = 0; axis < 3; ++axis)
+      for (unsigned k = 0; k < count; ++k) {
+        std::fill_n(lo[axis][k], 4, inf);
+        std::fill_n(hi[axis][k], 4, -inf);
+        n[axis][k] = 0;
+      }
+  }
+  Box3f box(int axis, unsigned k) const {
+    const float *l = lo[axis][k], *h = hi[axis][k];
+    return {{l[0], l[1], l[2]}, {h[0], h[1], h[2]}};
+  }
+  /// Adds b to bin k of the axis (the scalar reference of the SSE binning).
+  void add(int axis, int k, const Box3f& b) {
+    float *l = lo[axis][k], *h = hi[axis][k];
+    for (int c = 0; c < 3; ++c) {
+      l[c] = std::min(l[c], b.lower[c]);
+      h[c] = std::max(h[c], b.upper[c]);
+    }
+    ++n[axis][k];
+  }
+  void merge(const Bins& o) {
+    for (int axis = 0; axis < 3; ++axis)
+      for (unsigned k = 0; k < count; ++k) {
+        for (int c = 0; c < 3; ++c) {
+          lo[axis][k][c] = std::min(lo[axis][k][c], o.lo[axis][k][c]);
+          hi[axis][k][c] = std::max(hi[axis][k][c], o.hi[axis][k][c]);
+        }
+        n[axis][k] += o.n[axis][k];
+      }
+  }
+};
+
 /// A child range while a node is being filled.
 struct Range {
   uint32_t begin, end;
@@ -79,6 +129,57 @@ class Builder {
   /// tasks. Every random choice is keyed by its primitive range, so the tree
   /// is the serial one; only the order of BuildTree::nodes differs.
   static constexpr uint32_t kParallelRange = 4096;
+  /// Ranges at least this large are also split in parallel: their loops over
+  /// the primitives (bounds, bins, cluster seeds) run as TBB reductions in
+  /// chunks of kGrain. Near the root a split reads every primitive and the
+  /// subtree tasks have not begun, so it would otherwise run on one thread.
+  /// Every reduction is exact (min and max of boxes, counts, an argmin with
+  /// ties to the lower index), so the result is the serial loop's bit for bit
+  /// however TBB chunks and joins it.
+  static constexpr uint32_t kParallelSplit = 16384;
+  static constexpr uint32_t kGrain = 2048;
+
+  /// body(b, e, acc) folds primitives [b, e) into acc; join(x, y) merges two
+  /// partial results of adjacent ranges, x before y.
+  template <class T, class Body, class Join>
+  static T reduce(uint32_t begin, uint32_t end, T init, Body body, Join join) {
+    if (end - begin < kParallelSplit) {
+      body(begin, end, init);
+      return init;
+    }
+    return tbb::parallel_reduce(
+        tbb::blocked_range<uint32_t>(begin, end, kGrain), init,
+        [&](const tbb::blocked_range<uint32_t>& r, T acc) {
+          body(r.begin(), r.end(), acc);
+          return acc;
+        },
+        join);
+  }
+  static Box3f joined(Box3f x, const Box3f& y) {
+    x.extend(y);
+    return x;
+  }
+  /// The union of box_of(i) over [begin, end).
+  template <class BoxOf>
+  static Box3f union_of(uint32_t begin, uint32_t end, BoxOf box_of) {
+    return reduce(
+        begin, end, Box3f{},
+        [&](uint32_t b, uint32_t e, Box3f& acc) {
+          for (uint32_t i = b; i < e; ++i) acc.extend(box_of(i));
+        },
+        joined);
+  }
+  /// body(i) for each i of [begin, end), in parallel for large ranges.
+  template <class Body>
+  static void for_each(uint32_t begin, uint32_t end, Body body) {
+    if (end - begin < kParallelSplit) {
+      for (uint32_t i = begin; i < end; ++i) body(i, end);
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain), [&](const tbb::blocked_range<uint32_t>& r) {
+      for (uint32_t i = r.begin(); i < r.end(); ++i) body(i, r.end());
+    });
+  }
 
   /// A primitive's padded bounds in a frame, from its curve.
   Box3f bounds_in(const BuildPrim& p, const Frame& f) const {
@@ -97,17 +198,18 @@ class Builder {
     }
   }
   Box3f world_bounds(uint32_t begin, uint32_t end) const {
-    Box3f b;
-    for (uint32_t i = begin; i < end; ++i) b.extend(prims_[i].box);
-    return b;
+    return union_of(begin, end, [&](uint32_t i) -> const Box3f& { return prims_[i].box; });
   }
   Box3f frame_bounds(uint32_t begin, uint32_t end, const Frame& f) const {
-    Box3f b;
-    for (uint32_t i = begin; i < end; ++i) {
-      prefetch_curve(i, end);
-      b.extend(bounds_in(prims_[i], f));
-    }
-    return b;
+    return reduce(
+        begin, end, Box3f{},
+        [&](uint32_t b, uint32_t e, Box3f& acc) {
+          for (uint32_t i = b; i < e; ++i) {
+            prefetch_curve(i, e);
+            acc.extend(bounds_in(prims_[i], f));
+          }
+        },
+        joined);
   }
   Rng rng_for(uint32_t begin, uint32_t end, uint64_t salt) const {
     return Rng(mix64(cfg_.seed ^ mix64((uint64_t(begin) << 32) | end)), salt);
@@ -127,19 +229,65 @@ class Builder {
     return std::clamp(b, 0, int(bins_) - 1);
   }
 
+  /// Adds box_of(i) for i in [b, e) to the bin of its centroid on every live
+  /// axis (centroids within cb, scale[axis] bins per unit). The SSE path also
+  /// fills bin 0 of a dead axis, which the sweep never reads.
+  template <class BoxOf>
+  void bin_boxes(uint32_t b, uint32_t e, BoxOf box_of, const Box3f& cb, const float* scale, const bool* live,
+                 Bins& acc) const {
+    const int last_bin = int(bins_) - 1;
+#if defined(__SSE4_1__)
+    (void)live;
+    const __m128 origin = _mm_setr_ps(cb.lower.x, cb.lower.y, cb.lower.z, 0.0f);
+    const __m128 per_unit = _mm_setr_ps(scale[0], scale[1], scale[2], 0.0f);
+    const __m128i top = _mm_set1_epi32(last_bin);
+    for (uint32_t i = b; i < e; ++i) {
+      const Box3f& box = box_of(i);
+      const __m128 lo = _mm_loadu_ps(&box.lower.x);  // lower x y z, upper x
+      const __m128 t = _mm_loadu_ps(&box.lower.z);   // lower z, upper x y z
+      const __m128 hi = _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 3, 2, 1));
+      const __m128 c = _mm_mul_ps(_mm_add_ps(lo, hi), _mm_set1_ps(0.5f));  // Box3f::center
+      // int() truncates as cvttps does; out of range both give INT_MIN, clamped to bin 0.
+      __m128i k = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(c, origin), per_unit));
+      k = _mm_min_epi32(_mm_max_epi32(k, _mm_setzero_si128()), top);
+      alignas(16) int bin[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(bin), k);
+      for (int axis = 0; axis < 3; ++axis) {
+        // _mm_min_ps(new, old) is new < old ? new : old, std::min(old, new)'s
+        // choice even for NaN and signed zeros; likewise max.
+        float *l = acc.lo[axis][bin[axis]], *h = acc.hi[axis][bin[axis]];
+        _mm_store_ps(l, _mm_min_ps(lo, _mm_load_ps(l)));
+        _mm_store_ps(h, _mm_max_ps(hi, _mm_load_ps(h)));
+        ++acc.n[axis][bin[axis]];
+      }
+    }
+#else
+    for (uint32_t i = b; i < e; ++i) {
+      const Box3f box = box_of(i);
+      const Vec3f c = box.center();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!live[axis]) continue;
+        acc.add(axis, std::clamp(int((c[axis] - cb.lower[axis]) * scale[axis]), 0, last_bin), box);
+      }
+    }
+#endif
+  }
+
   /// Binned object split over boxes[begin, end) (world boxes or scratch_).
   template <class BoxOf>
   Split object_split(uint32_t begin, uint32_t end, BoxOf box_of, Split::Kind kind, float node_cost,
                      float parent_area) const {
     Split best;
     best.kind = kind;
-    Box3f cb;
-    for (uint32_t i = begin; i < end; ++i) cb.extend(box_of(i).center());
+    const Box3f cb = reduce(
+        begin, end, Box3f{},
+        [&](uint32_t b, uint32_t e, Box3f& acc) {
+          for (uint32_t i = b; i < e; ++i) acc.extend(box_of(i).center());
+        },
+        joined);
     best.centroids = cb;
     // One pass bins every axis (the boxes are read once, not once per axis);
     // the bin of a box is bin_of's, so apply() partitions by the same bins.
-    std::array<std::array<Box3f, kMaxBins>, 3> bin_box{};
-    std::array<std::array<uint32_t, kMaxBins>, 3> bin_n{};
     float scale[3];
     bool live[3];
     for (int axis = 0; axis < 3; ++axis) {
@@ -151,17 +299,14 @@ class Builder {
       best.kind = Split::none;
       return best;
     }
-    const int last_bin = int(bins_) - 1;
-    for (uint32_t i = begin; i < end; ++i) {
-      const Box3f b = box_of(i);
-      const Vec3f c = b.center();
-      for (int axis = 0; axis < 3; ++axis) {
-        if (!live[axis]) continue;
-        int k = std::clamp(int((c[axis] - cb.lower[axis]) * scale[axis]), 0, last_bin);
-        bin_box[axis][k].extend(b);
-        ++bin_n[axis][k];
-      }
-    }
+    const Bins bins = reduce(
+        begin, end, Bins(bins_),
+        [&](uint32_t b, uint32_t e, Bins& acc) { bin_boxes(b, e, box_of, cb, scale, live, acc); },
+        [](Bins x, const Bins& y) {
+          x.merge(y);
+          return x;
+        });
+    const auto& bin_n = bins.n;
     for (int axis = 0; axis < 3; ++axis) {
       if (!live[axis]) continue;
       // Sweep: right_cost[k] = A(bins k..B−1) · N(bins k..B−1).
@@ -169,14 +314,14 @@ class Builder {
       Box3f acc;
       uint32_t n = 0;
       for (int k = int(bins_) - 1; k > 0; --k) {
-        acc.extend(bin_box[axis][k]);
+        acc.extend(bins.box(axis, k));
         n += bin_n[axis][k];
         right_cost[k] = acc.half_area() * float(n);
       }
       acc = Box3f{};
       n = 0;
       for (unsigned k = 1; k < bins_; ++k) {
-        acc.extend(bin_box[axis][k - 1]);
+        acc.extend(bins.box(axis, unsigned(k - 1)));
         n += bin_n[axis][k - 1];
         if (n == 0 || n == end - begin) continue;
         float cost = node_cost * parent_area + cfg_.costs.prim * (acc.half_area() * float(n) + right_cost[k]);
@@ -215,30 +360,52 @@ class Builder {
   /// seed's hair space.
   Split cluster_split(uint32_t begin, uint32_t end, Rng& rng, float parent_area) const {
     Split s;
-    Vec3f da = prims_[begin + rng.below(end - begin)].dir;
-    uint32_t b = begin;
-    float worst = kInf;
-    for (uint32_t i = begin; i < end; ++i) {
-      float a = std::abs(dot(da, prims_[i].dir));
-      if (a < worst) { worst = a; b = i; }
-    }
-    Vec3f db = prims_[b].dir;
+    const Vec3f da = prims_[begin + rng.below(end - begin)].dir;
+    // The first primitive most misaligned with da: (|cos|, index), least.
+    struct Worst {
+      float a = kInf;
+      uint32_t i = 0;
+    };
+    const Worst worst = reduce(
+        begin, end, Worst{kInf, begin},
+        [&](uint32_t b, uint32_t e, Worst& acc) {
+          for (uint32_t i = b; i < e; ++i) {
+            float a = std::abs(dot(da, prims_[i].dir));
+            if (a < acc.a) acc = {a, i};
+          }
+        },
+        [](const Worst& x, const Worst& y) { return y.a < x.a ? y : x; });
+    const Vec3f db = prims_[worst.i].dir;
     s.frame[0] = Frame::from_z(da);
     s.frame[1] = Frame::from_z(db);
-    Box3f box[2];
-    uint32_t n[2] = {0, 0};
-    for (uint32_t i = begin; i < end; ++i) {
-      int side = in_second_cluster(da, db, prims_[i].dir);
-      prefetch_curve(i, end);
-      box[side].extend(bounds_in(prims_[i], s.frame[side]));
-      ++n[side];
-    }
-    if (n[0] == 0 || n[1] == 0) return s;
+    struct Sides {
+      Box3f box[2];
+      uint32_t n[2] = {0, 0};
+    };
+    const Sides sides = reduce(
+        begin, end, Sides{},
+        [&](uint32_t b, uint32_t e, Sides& acc) {
+          for (uint32_t i = b; i < e; ++i) {
+            int side = in_second_cluster(da, db, prims_[i].dir);
+            prefetch_curve(i, e);
+            acc.box[side].extend(bounds_in(prims_[i], s.frame[side]));
+            ++acc.n[side];
+          }
+        },
+        [](Sides x, const Sides& y) {
+          for (int k = 0; k < 2; ++k) {
+            x.box[k].extend(y.box[k]);
+            x.n[k] += y.n[k];
+          }
+          return x;
+        });
+    if (sides.n[0] == 0 || sides.n[1] == 0) return s;
     s.kind = Split::cluster;
-    s.side_box[0] = box[0];
-    s.side_box[1] = box[1];
+    s.side_box[0] = sides.box[0];
+    s.side_box[1] = sides.box[1];
     s.cost = cfg_.costs.obb_node * parent_area +
-             cfg_.costs.prim * (box[0].half_area() * float(n[0]) + box[1].half_area() * float(n[1]));
+             cfg_.costs.prim * (sides.box[0].half_area() * float(sides.n[0]) +
+                                sides.box[1].half_area() * float(sides.n[1]));
     return s;
   }
   static int in_second_cluster(Vec3f da, Vec3f db, Vec3f d) {
@@ -248,17 +415,17 @@ class Builder {
   /// The best binary split of the range among the allowed candidates.
   Split find_split(const Range& r, bool oriented) {
     const float area = r.aabb.half_area();
-    Split best = object_split(r.begin, r.end, [&](uint32_t i) { return prims_[i].box; }, Split::world,
+    Split best = object_split(r.begin, r.end, [&](uint32_t i) -> const Box3f& { return prims_[i].box; }, Split::world,
                               cfg_.costs.aabb_node, area);
     if (!oriented) return best;
     Rng rng = rng_for(r.begin, r.end, 1);
     if (cfg_.policy.hair_space_split) {
       Frame f = random_hair_space(rng, r.begin, r.end);
-      for (uint32_t i = r.begin; i < r.end; ++i) {
-        prefetch_curve(i, r.end);
+      for_each(r.begin, r.end, [&](uint32_t i, uint32_t end) {
+        prefetch_curve(i, end);
         scratch_[i] = bounds_in(prims_[i], f);
-      }
-      Split s = object_split(r.begin, r.end, [&](uint32_t i) { return scratch_[i]; }, Split::hair_space,
+      });
+      Split s = object_split(r.begin, r.end, [&](uint32_t i) -> const Box3f& { return scratch_[i]; }, Split::hair_space,
                              cfg_.costs.obb_node, area);
       s.frame[0] = s.frame[1] = f;
       if (s.cost < best.cost) best = s;
@@ -292,8 +459,8 @@ class Builder {
       left.frame = s.frame[0];
       right.frame = s.frame[1];
       if (s.kind == Split::hair_space) {
-        for (uint32_t i = left.begin; i < left.end; ++i) left.frame_box.extend(scratch_[i]);
-        for (uint32_t i = right.begin; i < right.end; ++i) right.frame_box.extend(scratch_[i]);
+        left.frame_box = union_of(left.begin, left.end, [&](uint32_t i) -> const Box3f& { return scratch_[i]; });
+        right.frame_box = union_of(right.begin, right.end, [&](uint32_t i) -> const Box3f& { return scratch_[i]; });
       } else if (!halved) {
         left.frame_box = s.side_box[0];
         right.frame_box = s.side_box[1];

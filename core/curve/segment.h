@@ -73,16 +73,9 @@ inline unsigned find_subdivision_level(const Curve& c, float theta, unsigned lev
 
 /// The segments B_θ of all curves, in curve order then offset order. θ = ∞
 /// gives one level-0 reference per curve, exactly B.
-inline std::vector<SegmentRef> subdivide_curves(const std::vector<Curve>& curves, float theta,
-                                                unsigned max_level = kMaxSubdivisionLevel) {
-  std::vector<SegmentRef> refs;
-  refs.reserve(curves.size());
-  for (size_t i = 0; i < curves.size(); ++i) {
-    unsigned s = find_subdivision_level(curves[i], theta, 0, max_level);
-    for (unsigned d = 0; d < (1u << s); ++d) refs.push_back(SegmentRef::make(i, s, d));
-  }
-  return refs;
-}
+/// The curves' levels are found in parallel (segment.cpp).
+std::vector<SegmentRef> subdivide_curves(const std::vector<Curve>& curves, float theta,
+                                         unsigned max_level = kMaxSubdivisionLevel);
 
 /// The segment's own control points (de Casteljau over its interval).
 inline Curve segment_curve(const Curve& c, SegmentRef r) { return subcurve(c, r.u0(), r.u1()); }
