@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -48,6 +49,20 @@ double timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hi
   return seconds_since(t0);
 }
 
+/// About a millisecond of untimed work on every thread the pass may use. In an
+/// interleaved series a pass follows one at another thread count, and its
+/// workers start asleep, or woken on the core the main thread holds: the sweep
+/// timed such 2-thread passes up to 15 % slow against back-to-back ones (fur
+/// θ = 0.15, incoherent: 2 threads over 1 read 1.72x, 1.99x with this).
+void ready_workers(unsigned threads) {
+  const int chunks = 32 * int(std::max(threads, 1u));
+  tbb::parallel_for(0, chunks, [](int) {
+    auto t0 = std::chrono::steady_clock::now();
+    while (seconds_since(t0) < 1e-3 / 32) {
+    }
+  });
+}
+
 }  // namespace
 
 TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions) {
@@ -77,6 +92,7 @@ std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<cons
     for (size_t k = 0; k < threads.size(); ++k)
       with_threads(threads[k], [&] {
         // The pair in turns first and second, so neither always runs after the other.
+        ready_workers(threads[k]);
         const bool paired_first = paired && i % 2 == 1;
         if (paired_first) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
         out[k].seconds.push_back(timed_pass(v, rays, out[k].hits));
