@@ -129,39 +129,41 @@ class Builder {
   /// tasks. Every random choice is keyed by its primitive range, so the tree
   /// is the serial one; only the order of BuildTree::nodes differs.
   static constexpr uint32_t kParallelRange = 4096;
-  /// Ranges at least this large are also split in parallel: their loops over
-  /// the primitives (bounds, bins, cluster seeds) run as TBB reductions in
-  /// chunks of kGrain. Near the root a split reads every primitive and the
-  /// subtree tasks have not begun, so it would otherwise run on one thread.
-  /// Every reduction is exact (min and max of boxes, counts, an argmin with
-  /// ties to the lower index), so the result is the serial loop's bit for bit
-  /// however TBB chunks and joins it.
-  static constexpr uint32_t kParallelSplit = 16384;
+  /// Ranges of cfg_.parallel_split primitives or more are also split in
+  /// parallel: their loops over the primitives (bounds, bins, cluster seeds)
+  /// run as TBB reductions in chunks of up to kGrain. Near the root a split
+  /// reads every primitive and the subtree tasks have not begun, so it would
+  /// otherwise run on one thread. Every reduction is exact (min and max of
+  /// boxes, counts, an argmin with ties to the lower index), so the result is
+  /// the serial loop's bit for bit however TBB chunks and joins it.
   static constexpr uint32_t kGrain = 2048;
 
   /// body(b, e, acc) folds primitives [b, e) into acc; join(x, y) merges two
   /// partial results of adjacent ranges, x before y.
   template <class T, class Body, class Join>
-  static T reduce(uint32_t begin, uint32_t end, T init, Body body, Join join) {
-    if (end - begin < kParallelSplit) {
+  T reduce(uint32_t begin, uint32_t end, T init, Body body, Join join) const {
+    if (end - begin < cfg_.parallel_split) {
       body(begin, end, init);
       return init;
     }
     return tbb::parallel_reduce(
-        tbb::blocked_range<uint32_t>(begin, end, kGrain), init,
+        tbb::blocked_range<uint32_t>(begin, end, grain(begin, end)), init,
         [&](const tbb::blocked_range<uint32_t>& r, T acc) {
           body(r.begin(), r.end(), acc);
           return acc;
         },
         join);
   }
+  /// kGrain, or less for ranges a test made parallel at a few hundred
+  /// primitives, so that they too are cut into many chunks.
+  static uint32_t grain(uint32_t begin, uint32_t end) { return std::clamp((end - begin) / 16, 1u, kGrain); }
   static Box3f joined(Box3f x, const Box3f& y) {
     x.extend(y);
     return x;
   }
   /// The union of box_of(i) over [begin, end).
   template <class BoxOf>
-  static Box3f union_of(uint32_t begin, uint32_t end, BoxOf box_of) {
+  Box3f union_of(uint32_t begin, uint32_t end, BoxOf box_of) const {
     return reduce(
         begin, end, Box3f{},
         [&](uint32_t b, uint32_t e, Box3f& acc) {
@@ -171,12 +173,13 @@ class Builder {
   }
   /// body(i) for each i of [begin, end), in parallel for large ranges.
   template <class Body>
-  static void for_each(uint32_t begin, uint32_t end, Body body) {
-    if (end - begin < kParallelSplit) {
+  void for_each(uint32_t begin, uint32_t end, Body body) const {
+    if (end - begin < cfg_.parallel_split) {
       for (uint32_t i = begin; i < end; ++i) body(i, end);
       return;
     }
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain), [&](const tbb::blocked_range<uint32_t>& r) {
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, grain(begin, end)),
+                      [&](const tbb::blocked_range<uint32_t>& r) {
       for (uint32_t i = r.begin(); i < r.end(); ++i) body(i, r.end());
     });
   }
@@ -230,14 +233,33 @@ class Builder {
   }
 
   /// Adds box_of(i) for i in [b, e) to the bin of its centroid on every live
-  /// axis (centroids within cb, scale[axis] bins per unit). The SSE path also
-  /// fills bin 0 of a dead axis, which the sweep never reads.
+  /// axis (centroids within cb, scale[axis] bins per unit); the scalar
+  /// reference, or bin_boxes_sse where cfg_.simd_bins asks for it.
   template <class BoxOf>
   void bin_boxes(uint32_t b, uint32_t e, BoxOf box_of, const Box3f& cb, const float* scale, const bool* live,
                  Bins& acc) const {
     const int last_bin = int(bins_) - 1;
 #if defined(__SSE4_1__)
-    (void)live;
+    if (cfg_.simd_bins) {
+      bin_boxes_sse(b, e, box_of, cb, scale, acc);
+      return;
+    }
+#endif
+    for (uint32_t i = b; i < e; ++i) {
+      const Box3f box = box_of(i);
+      const Vec3f c = box.center();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!live[axis]) continue;
+        acc.add(axis, std::clamp(int((c[axis] - cb.lower[axis]) * scale[axis]), 0, last_bin), box);
+      }
+    }
+  }
+#if defined(__SSE4_1__)
+  /// bin_boxes with SSE: one min and one max per bin and axis, the same bits.
+  /// It also fills bin 0 of a dead axis, which object_split's sweep never reads.
+  template <class BoxOf>
+  void bin_boxes_sse(uint32_t b, uint32_t e, BoxOf box_of, const Box3f& cb, const float* scale, Bins& acc) const {
+    const int last_bin = int(bins_) - 1;
     const __m128 origin = _mm_setr_ps(cb.lower.x, cb.lower.y, cb.lower.z, 0.0f);
     const __m128 per_unit = _mm_setr_ps(scale[0], scale[1], scale[2], 0.0f);
     const __m128i top = _mm_set1_epi32(last_bin);
@@ -261,17 +283,8 @@ class Builder {
         ++acc.n[axis][bin[axis]];
       }
     }
-#else
-    for (uint32_t i = b; i < e; ++i) {
-      const Box3f box = box_of(i);
-      const Vec3f c = box.center();
-      for (int axis = 0; axis < 3; ++axis) {
-        if (!live[axis]) continue;
-        acc.add(axis, std::clamp(int((c[axis] - cb.lower[axis]) * scale[axis]), 0, last_bin), box);
-      }
-    }
-#endif
   }
+#endif
 
   /// Binned object split over boxes[begin, end) (world boxes or scratch_).
   template <class BoxOf>

@@ -42,6 +42,13 @@ struct BuilderConfig {
   /// Each split draws from a generator keyed by (seed, its primitive range), so
   /// the tree depends on nothing but the input and this seed.
   uint64_t seed = 1;
+  /// Ranges of at least this many primitives are split by parallel loops (TBB
+  /// reductions, exact: the tree is the serial one). Tests lower it, so that a
+  /// small input takes that path too.
+  uint32_t parallel_split = 16384;
+  /// Fill the SAH bins with SSE where the build has it; false runs the scalar
+  /// reference, which gives the same tree (tests check it).
+  bool simd_bins = true;
 };
 
 /// Builds over `prims` (made from `curves` by make_build_prims), reordering
