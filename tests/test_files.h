@@ -1,4 +1,5 @@
-// Helpers of the file-format tests: temporary files and byte patching.
+// Helpers of the file-format tests: temporary files, byte patching and the
+// messages of refused files.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
 
 #if defined(__linux__)
 #include <unistd.h>
@@ -62,4 +65,23 @@ inline void patch_f32(std::vector<unsigned char>& b, size_t at, float v) {
   patch_u32(b, at, std::bit_cast<uint32_t>(v));
 }
 
+/// Runs f and returns the hb::Error message; fails the test if f does not throw one.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected hb::Error, got another exception: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected hb::Error, nothing was thrown";
+  return {};
+}
+
 }  // namespace hb::test
+
+/// Expects the message `text` to contain `part`, and prints it if not.
+#define EXPECT_CONTAINS(text, part) \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)

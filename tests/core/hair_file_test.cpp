@@ -34,6 +34,7 @@ struct TempFile : test::TempFile {
 using test::patch_f32;
 using test::patch_u32;
 using test::read_bytes;
+using test::error_of;
 using test::write_bytes;
 void append_u32(std::vector<unsigned char>& b, uint32_t v) {
   b.resize(b.size() + 4);
@@ -59,24 +60,6 @@ HairModel random_model(uint64_t seed, uint32_t arrays) {
   }
   return m;
 }
-
-/// Runs f and returns the hb::Error message; fails the test if f does not throw one.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected hb::Error, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected hb::Error, nothing was thrown";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 TEST(HairFile, RoundTripsEveryArrayCombination) {
   // The 16 combinations of the optional arrays with points (flag 2) always set.

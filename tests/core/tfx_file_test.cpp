@@ -36,24 +36,8 @@ struct TempFile : test::TempFile {
 using test::patch_f32;
 using test::patch_u32;
 using test::read_bytes;
+using test::error_of;
 using test::write_bytes;
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected hb::Error, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected hb::Error, nothing was thrown";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_NE(std::string(text).find(part), std::string::npos) << "message: " << (text)
 
 /// The shared asset's bytes; fails the test when the shared data is missing.
 std::vector<unsigned char> ratboy_bytes() {
