@@ -74,3 +74,21 @@ def test_bad_model_is_a_clear_error(tmp_path: Path):
     proc = subprocess.run([str(CLI), "info", str(bad)], capture_output=True, text=True)
     assert proc.returncode != 0
     assert str(bad) in proc.stderr
+
+
+@pytest.mark.parametrize("variant, option", [
+    (["embree"], ["--leaf", "obbs"]),
+    (["embree"], ["--width", "8"]),
+    (["woop-b"], ["--hair-accel", "bvh4obb.virtualcurve4v"]),
+    (["woop-b"], ["--quant-frame", "own"]),
+    (["quant-bt", "--theta", "0.05"], ["--width", "5"]),
+])
+def test_trace_refuses_options_its_variant_does_not_take(model: Path, tmp_path: Path, variant, option):
+    rays_path = tmp_path / "rays.bin"
+    run("rays", str(model), "--kind", "coherent", "--width", "8", "--height", "8", "--out", str(rays_path))
+    r = subprocess.run([str(CLI), "trace", str(model), "--variant", *variant, *option, "--rays", str(rays_path),
+                        "--out", str(tmp_path / "hits.bin")], capture_output=True, text=True)
+    assert r.returncode != 0
+    flag = option[0]
+    expected = "option width: must be one of 4, 8" if option == ["--width", "5"] else f"takes no {flag}"
+    assert expected in r.stderr, r.stderr

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -24,8 +25,9 @@ void add_trace(CLI::App& app) {
     VariantParams params;
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
-    std::string hair_accel = "default", max_isa, leaf, quant_frame;
-    unsigned width = 0;
+    std::string hair_accel = "default", max_isa, leaf;
+    std::optional<std::string> quant_frame;
+    std::optional<unsigned> width;
     bool packets = false;
   };
   auto args = std::make_shared<Args>();
@@ -45,19 +47,18 @@ void add_trace(CLI::App& app) {
                   "our BVH variants only: refs (the paper's leaves, the default), boxes (every segment also "
                   "gets an 8-bit box in its leaf's frame) or obbs (an oriented box per segment); "
                   "`hairbench sweep --keys` says more");
-  sub->add_option("--width", args->width, "our BVH variants only: children per inner node, 4 (the paper's, the default) or 8")
-      ->check(CLI::IsMember({4u, 8u}));
+  // The variant checks these values against the choices it declares (`sweep --keys`), as for --leaf.
+  sub->add_option("--width", args->width, "our BVH variants only: children per inner node, 4 (the paper's, the default) or 8");
   sub->add_option("--quant-frame", args->quant_frame,
                   "quantized variants only: parent (the paper's nodes, coded in the box their parent keeps, the "
-                  "default) or own (our extension: each node stores its own frame, 24 B more)")
-      ->check(CLI::IsMember({"parent", "own"}));
+                  "default) or own (our extension: each node stores its own frame, 24 B more)");
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
   sub->add_option("--warmup", args->warmup, "untimed passes before timing")->capture_default_str();
   sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
   add_threads(*sub, args->threads);
-  sub->callback([args] {
+  sub->callback([args, sub] {
     std::vector<Ray> rays = read_rays(args->rays);
     auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
     TraceResult result;
@@ -73,12 +74,20 @@ void add_trace(CLI::App& app) {
         if (!(args->theta > 0)) throw Error("variant " + info.name + " is built over Bθ: give --theta");
         p.theta = args->theta;
       }
-      p.options["hair_accel"] = args->hair_accel;
-      if (!args->max_isa.empty()) p.options["max_isa"] = args->max_isa;
-      p.options["packets"] = args->packets;
-      if (!args->leaf.empty()) p.options["leaf"] = args->leaf;
-      if (args->width) p.options["width"] = args->width;
-      if (!args->quant_frame.empty()) p.options["quant_frame"] = args->quant_frame;
+      // Each option goes to the variants that declare it; one given on the
+      // command line to a variant without it is an error, not ignored.
+      auto give = [&](const char* flag, const std::string& key, nlohmann::json value) {
+        const bool declared = std::any_of(info.options.begin(), info.options.end(),
+                                          [&](const VariantOption& o) { return o.key == key; });
+        if (declared) p.options[key] = std::move(value);
+        else if (sub->count(flag)) throw Error(info.name + " takes no " + flag + " (see `hairbench trace --help`)");
+      };
+      give("--hair-accel", "hair_accel", args->hair_accel);
+      if (!args->max_isa.empty()) give("--max-isa", "max_isa", args->max_isa);
+      give("--packets", "packets", args->packets);
+      if (!args->leaf.empty()) give("--leaf", "leaf", args->leaf);
+      if (args->width) give("--width", "width", *args->width);
+      if (args->quant_frame) give("--quant-frame", "quant_frame", *args->quant_frame);
       v = info.make();
       std::ostringstream what;
       what << "building " << info.name;
