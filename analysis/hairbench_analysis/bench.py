@@ -170,6 +170,57 @@ def per_ray(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
     return lines
 
 
+STRUCTURE = [("AABB nodes", "nodes_aabb"), ("quant. nodes", "nodes_quant"), ("OBB nodes", "nodes_obb"),
+             ("leaves", "leaves")]
+
+
+def _count(row: pd.Series, column: str) -> str:
+    return f"{int(row[column]):,}" if column in row and pd.notna(row[column]) else ""
+
+
+def structure(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
+    """The structures behind the per-ray table, from the build statistics: for each model the
+    configurations targets 1 and 2 chose (with the ray kinds that chose them) and embree's own
+    counts (Embree reports its axis-aligned and oriented nodes and its leaves; it has no
+    quantized nodes), primitives per leaf, and the memory of nodes and leaves beside the curves'."""
+    head = ("| model | configuration | primitives | " + " | ".join(n for n, _ in STRUCTURE)
+            + " | primitives per leaf | nodes and leaves | curves |")
+    lines = [head, "|" + "---|" * 2 + "---:|" * (len(STRUCTURE) + 4)]
+
+    def line(where: str, name: str, row: pd.Series) -> str:
+        prims = int(row["segments"])
+        per_leaf = f"{prims / row['leaves']:.1f}" if pd.notna(row.get("leaves")) and row["leaves"] > 0 else ""
+        curves = row.get("mem_curves", 0.0)
+        curves = 0.0 if pd.isna(curves) else curves
+        return (f"| {where} | {name} | {prims:,} | " + " | ".join(_count(row, c) for _, c in STRUCTURE)
+                + f" | {per_leaf} | {(row['mem_total'] - curves) / 1e6:.1f} MB | {curves / 1e6:.1f} MB |")
+
+    for m in models:
+        chosen: dict[tuple, tuple[str, pd.Series, list[str]]] = {}
+        e = None
+        for kind in RAY_KINDS:
+            try:
+                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
+                picks = [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
+            except Missing:
+                continue
+            for title, best in picks:
+                if best is None:
+                    continue
+                row = best[0]
+                key = (row["variant"], None if pd.isna(row["theta"]) else row["theta"])
+                chosen.setdefault(key, (title, row, []))[2].append(kind)
+        if e is None:
+            continue
+        where = m
+        for title, row, kinds in chosen.values():
+            theta = "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
+            lines.append(line(where, f"{title}: {_name(row)}{theta} ({', '.join(kinds)})", row))
+            where = ""
+        lines.append(line(where, "embree (its own build statistics)", e))
+    return lines
+
+
 def _build_per_prim(r: pd.Series) -> float:
     """Build seconds per primitive, in µs: build_s + prim_gen_s + compress_s over `segments`."""
     return (r["build_s"] + r["prim_gen_s"] + r["compress_s"]) / r["segments"] * 1e6
@@ -292,6 +343,10 @@ def report(res: Results) -> str:
               f"{threads} threads; MRPS the rows' medians, the ratio as targets 1 and 2 take it; "
               "counters per ray (nodes visited by type, leaves, segments reached, curves loaded, pieces).", ""]
     lines += per_ray(runs_t, res.models) + [""]
+    lines += ["## Structures: the builds of those rows, and embree's", "",
+              "From the build statistics: inner nodes by type, leaves, primitives (segments, or curves) per "
+              "leaf, and memory without the curves beside the curves'.", ""]
+    lines += structure(runs_t, res.models) + [""]
     return "\n".join(lines)
 
 

@@ -108,6 +108,8 @@ def rows(model, style, curves, variant, theta, s: Spec):
     build = {"model": model, "style": style, "curves": curves, "segments": n, "variant": variant,
              "base_variant": variant, "theta": "" if theta is None else theta, "build_s": s.build(n),
              "prim_gen_s": 0.001, "compress_s": 0.0, "build_threads": max(THREADS), **mem, "mem_total": total,
+             "nodes_aabb": n // 16, "nodes_quant": "" if variant == "embree" else n // 32, "nodes_obb": n // 64,
+             "leaves": n // 4,
              "levels": 3, "leaf_size": 4, "seed": 1, "options": "{}", "host": "synthetic"}
     for kind, line in (("coherent", s.coh), ("incoherent", s.incoh)):
         visits = {}

@@ -249,3 +249,24 @@ def test_per_ray_table_shows_the_chosen_rows_with_their_counters_per_ray(tmp_pat
     i = table.index(woop)
     assert "Quant(Bθ): quant-bt θ=0.06" in table[i + 1] and "| 1.25x |" in table[i + 1], table[i + 1]
     assert table[i + 2].startswith("|  | embree | 90.0 MB | 12.00 | 1 |"), table[i + 2]
+
+
+def test_structure_table_shows_the_chosen_builds_and_embrees_statistics(tmp_path):
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    text = bench.report(load(run))
+    table = text[text.index("## Structures"):].splitlines()
+    rows = pd.read_csv(run / "results.csv")
+
+    def cells(line):
+        return [c.strip() for c in line.strip("|").split("|")]
+
+    curly = next(i for i, line in enumerate(table) if line.startswith("| curly-t |"))
+    quant = next(line for line in table[curly:] if "Quant(Bθ): quant-bt θ=0.06" in line)
+    q = rows[(rows["model"] == "curly-t") & (rows["variant"] == "quant-bt") & (rows["theta"] == 0.06)].iloc[0]
+    c = cells(quant)
+    assert c[2:7] == [f"{int(q[k]):,}" for k in ("segments", "nodes_aabb", "nodes_quant", "nodes_obb", "leaves")], quant
+    assert c[7] == f"{q['segments'] / q['leaves']:.1f}", quant
+    assert c[8:] == [f"{(q['mem_total'] - q['mem_curves']) / 1e6:.1f} MB", f"{q['mem_curves'] / 1e6:.1f} MB"], quant
+    embree = next(line for line in table[table.index(quant):] if "embree (its own build statistics)" in line)
+    assert cells(embree)[4] == "", "embree has no quantized nodes: " + embree
