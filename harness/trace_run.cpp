@@ -55,7 +55,7 @@ double timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hi
 /// timed such 2-thread passes up to 15 % slow against back-to-back ones (fur
 /// θ = 0.15, incoherent: 2 threads over 1 read 1.72x, 1.99x with this).
 void ready_workers(unsigned threads) {
-  const int chunks = 32 * int(std::max(threads, 1u));
+  const int chunks = 32 * int(threads ? threads : unsigned(tbb::info::default_concurrency()));
   tbb::parallel_for(0, chunks, [](int) {
     auto t0 = std::chrono::steady_clock::now();
     while (seconds_since(t0) < 1e-3 / 32) {

@@ -82,6 +82,7 @@ def test_bad_model_is_a_clear_error(tmp_path: Path):
     (["woop-b"], ["--hair-accel", "bvh4obb.virtualcurve4v"]),
     (["woop-b"], ["--quant-frame", "own"]),
     (["quant-bt", "--theta", "0.05"], ["--width", "5"]),
+    (["brute-force"], ["--leaf", "obbs"]),
 ])
 def test_trace_refuses_options_its_variant_does_not_take(model: Path, tmp_path: Path, variant, option):
     rays_path = tmp_path / "rays.bin"

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <numbers>
 #include <optional>
 
@@ -255,6 +256,8 @@ class Builder {
     }
   }
 #if defined(__SSE4_1__)
+  // Its loads take lower.xyz from the box's first 16 bytes and upper.xyz from bytes 8 … 24.
+  static_assert(sizeof(Box3f) == 24 && offsetof(Box3f, upper) == 12);
   /// bin_boxes with SSE: one min and one max per bin and axis, the same bits.
   /// It also fills bin 0 of a dead axis, which object_split's sweep never reads.
   template <class BoxOf>

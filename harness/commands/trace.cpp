@@ -58,6 +58,9 @@ void add_trace(CLI::App& app) {
   sub->add_option("--warmup", args->warmup, "untimed passes before timing")->capture_default_str();
   sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
   add_threads(*sub, args->threads);
+  // The options only variants take: brute force refuses them all, a variant those it does not declare.
+  static constexpr const char* kVariantFlags[] = {"--hair-accel", "--max-isa", "--packets", "--leaf", "--width",
+                                                  "--quant-frame"};
   sub->callback([args, sub] {
     std::vector<Ray> rays = read_rays(args->rays);
     auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
@@ -66,6 +69,8 @@ void add_trace(CLI::App& app) {
     VariantParams& p = args->params;
     with_threads(args->threads, [&] {
       if (args->variant == kBruteForce) {
+        for (const char* flag : kVariantFlags)
+          if (sub->count(flag)) throw Error(std::string(kBruteForce) + " takes no " + flag + " (see `hairbench trace --help`)");
         result = trace_brute_force(*curves, rays, p.levels);
         return;
       }
