@@ -141,6 +141,20 @@ PER_RAY = [("AABB", "visits_aabb"), ("quant.", "visits_quant"), ("OBB", "visits_
            ("segments reached", "segment_tests"), ("curves loaded", "segment_loads"), ("pieces", "piece_tests")]
 
 
+def _chosen(runs_t: pd.DataFrame, m: str, kind: str):
+    """Embree's row and the (title, (row, ratio, how)) targets 2 and 1 chose on model m and ray
+    kind (Quant(Bθ)'s choice None when no θ fits), or None without embree's or Woop(B)'s rows."""
+    try:
+        e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
+        return e, [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
+    except Missing:
+        return None
+
+
+def _theta(row: pd.Series) -> str:
+    return "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
+
+
 def per_ray(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
     """What limits targets 1 and 2, as a markdown table: for each model and ray kind the rows the
     two targets chose and embree's, with memory, MRPS, the ratio to embree and the counters per
@@ -150,19 +164,17 @@ def per_ray(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
     lines = [head, "|" + "---|" * 2 + "---:|" * (3 + len(PER_RAY))]
     for m in models:
         for kind in RAY_KINDS:
-            try:
-                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                chosen = [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
-            except Missing:
+            found = _chosen(runs_t, m, kind)
+            if found is None:
                 continue
+            e, chosen = found
             where = f"{m} {kind}"
             for title, best in chosen:
                 if best is None:
                     continue
                 row, r, _ = best
-                theta = "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
                 counts = " | ".join(f"{row[c] / row['rays']:.1f}" for _, c in PER_RAY)
-                lines.append(f"| {where} | {title}: {_name(row)}{theta} | {row['mem_total'] / 1e6:.1f} MB | "
+                lines.append(f"| {where} | {title}: {_name(row)}{_theta(row)} | {row['mem_total'] / 1e6:.1f} MB | "
                              f"{row['mrps']:.2f} | {r:.2f}x | {counts} |")
                 where = ""
             lines.append(f"| {where} | embree | {e['mem_total'] / 1e6:.1f} MB | {e['mrps']:.2f} | 1 | "
@@ -199,11 +211,10 @@ def structure(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
         chosen: dict[tuple, tuple[str, pd.Series, list[str]]] = {}
         e = None
         for kind in RAY_KINDS:
-            try:
-                e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                picks = [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
-            except Missing:
+            found = _chosen(runs_t, m, kind)
+            if found is None:
                 continue
+            e, picks = found
             for title, best in picks:
                 if best is None:
                     continue
@@ -214,8 +225,7 @@ def structure(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
             continue
         where = m
         for title, row, kinds in chosen.values():
-            theta = "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
-            lines.append(line(where, f"{title}: {_name(row)}{theta} ({', '.join(kinds)})", row))
+            lines.append(line(where, f"{title}: {_name(row)}{_theta(row)} ({', '.join(kinds)})", row))
             where = ""
         lines.append(line(where, "embree (its own build statistics)", e))
     return lines
@@ -305,7 +315,7 @@ def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[
     out = []
     for v, g in ratio.groupby("variant", sort=False):
         worst = g.loc[g["ratio"].idxmin()]
-        theta = "" if pd.isna(worst["theta"]) else f" θ={worst['theta']:g}"
+        theta = _theta(worst)
         per_round = ""
         if by_pass is not None and "round" in by_pass.columns:
             case = by_pass
