@@ -58,45 +58,51 @@ void add_trace(CLI::App& app) {
   sub->add_option("--warmup", args->warmup, "untimed passes before timing")->capture_default_str();
   sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
   add_threads(*sub, args->threads);
-  // The options only variants take: brute force refuses them all, a variant those it does not declare.
-  static constexpr const char* kVariantFlags[] = {"--hair-accel", "--max-isa", "--packets", "--leaf", "--width",
-                                                  "--quant-frame"};
   sub->callback([args, sub] {
+    // The options only variants take, each with the value to pass (none when
+    // not given and without a default of ours to pass). Each goes to the
+    // variants that declare it; one given on the command line to brute force,
+    // or to a variant without it, is an error, not ignored. Checked before any
+    // file is read.
+    using Value = std::optional<nlohmann::json>;
+    auto text = [](const std::string& t) { return t.empty() ? Value() : Value(t); };
+    const struct {
+      const char* flag;
+      const char* key;
+      Value value;
+    } flags[] = {{"--hair-accel", "hair_accel", args->hair_accel},
+                 {"--max-isa", "max_isa", text(args->max_isa)},
+                 {"--packets", "packets", args->packets},
+                 {"--leaf", "leaf", text(args->leaf)},
+                 {"--width", "width", args->width ? Value(*args->width) : Value()},
+                 {"--quant-frame", "quant_frame", args->quant_frame ? Value(*args->quant_frame) : Value()}};
+    const VariantInfo* info = args->variant == kBruteForce ? nullptr : &find_variant(args->variant);
+    VariantParams& p = args->params;
+    for (const auto& f : flags) {
+      const bool declared = info && std::any_of(info->options.begin(), info->options.end(),
+                                                [&](const VariantOption& o) { return o.key == f.key; });
+      if (declared && f.value) p.options[f.key] = *f.value;
+      else if (!declared && sub->count(f.flag))
+        throw Error((info ? info->name : std::string(kBruteForce)) + " takes no " + f.flag +
+                    " (see `hairbench trace --help`)");
+    }
+    if (info && info->uses_theta) {
+      if (!(args->theta > 0)) throw Error("variant " + info->name + " is built over Bθ: give --theta");
+      p.theta = args->theta;
+    }
     std::vector<Ray> rays = read_rays(args->rays);
     auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
     TraceResult result;
     std::unique_ptr<Variant> v;
-    VariantParams& p = args->params;
     with_threads(args->threads, [&] {
-      if (args->variant == kBruteForce) {
-        for (const char* flag : kVariantFlags)
-          if (sub->count(flag)) throw Error(std::string(kBruteForce) + " takes no " + flag + " (see `hairbench trace --help`)");
+      if (!info) {
         result = trace_brute_force(*curves, rays, p.levels);
         return;
       }
-      const VariantInfo& info = find_variant(args->variant);
-      if (info.uses_theta) {
-        if (!(args->theta > 0)) throw Error("variant " + info.name + " is built over Bθ: give --theta");
-        p.theta = args->theta;
-      }
-      // Each option goes to the variants that declare it; one given on the
-      // command line to a variant without it is an error, not ignored.
-      auto give = [&](const char* flag, const std::string& key, nlohmann::json value) {
-        const bool declared = std::any_of(info.options.begin(), info.options.end(),
-                                          [&](const VariantOption& o) { return o.key == key; });
-        if (declared) p.options[key] = std::move(value);
-        else if (sub->count(flag)) throw Error(info.name + " takes no " + flag + " (see `hairbench trace --help`)");
-      };
-      give("--hair-accel", "hair_accel", args->hair_accel);
-      if (!args->max_isa.empty()) give("--max-isa", "max_isa", args->max_isa);
-      give("--packets", "packets", args->packets);
-      if (!args->leaf.empty()) give("--leaf", "leaf", args->leaf);
-      if (args->width) give("--width", "width", *args->width);
-      if (args->quant_frame) give("--quant-frame", "quant_frame", *args->quant_frame);
-      v = info.make();
+      v = info->make();
       std::ostringstream what;
-      what << "building " << info.name;
-      if (info.uses_theta) what << " θ=" << p.theta;
+      what << "building " << info->name;
+      if (info->uses_theta) what << " θ=" << p.theta;
       what << " over " << curves->size() << " curves";
       naming_out_of_memory(what.str(), [&] { v->build(curves, p); });
       result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
