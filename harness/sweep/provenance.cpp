@@ -48,11 +48,13 @@ std::string cpuinfo(const std::string& key) {
 nlohmann::json git_provenance() {
   std::string dir = HB_SOURCE_DIR;
   std::string commit = run("git -C '" + dir + "' rev-parse HEAD");
-  if (commit.empty()) return {{"commit", nullptr}, {"dirty", nullptr}, {"source_dir", dir}};
+  // The commit names the source; the checkout's path on this machine would make
+  // meta.json differ between clones of the same commit, so it is not recorded.
+  if (commit.empty()) return {{"commit", nullptr}, {"dirty", nullptr}};
   // results/ is what sweeps write (the documented regeneration commands
   // replace committed result folders): it is output, not source.
   std::string status = run("git -C '" + dir + "' status --porcelain --untracked-files=no -- . ':!results'");
-  return {{"commit", commit}, {"dirty", !status.empty()}, {"source_dir", dir},
+  return {{"commit", commit}, {"dirty", !status.empty()},
           {"describe", run("git -C '" + dir + "' log -1 --format=%s")}};
 }
 
