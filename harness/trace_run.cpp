@@ -51,10 +51,8 @@ double timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hi
 
 /// About a millisecond of untimed work on every thread the pass may use. In an
 /// interleaved series a pass follows one at another thread count, and its
-/// workers start asleep, or woken on the core the main thread holds: the sweep
-/// timed such 2-thread passes up to 15 % slow (framed Quant(Bθ), fur θ = 0.15,
-/// incoherent: 2 threads over 1 read 1.72x, and 1.93x and 1.99x with this in
-/// two sweeps, against about 2.0x from `hairbench trace` at each count alone).
+/// workers start asleep, or woken on the core the main thread holds, which
+/// made such passes read slow (docs/performance.md, 2026-12-14).
 void ready_workers(unsigned threads) {
   const int chunks = 32 * int(threads ? threads : unsigned(tbb::info::default_concurrency()));
   tbb::parallel_for(0, chunks, [](int) {

@@ -5,8 +5,8 @@
 // The curves go in as RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE with tessellation
 // rate 2^L, the closest Embree geometry to the paper's line-piece test: a
 // ray-facing ribbon of 2^L quads per curve. Its hits are not ours bit for bit
-// (a quad versus a distance test, see README), so `hairbench validate` and the
-// tests measure the agreement instead of asserting equality.
+// (a quad versus a distance test, see docs/embree.md), so `hairbench
+// validate` and the tests measure the agreement instead of asserting equality.
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -191,8 +191,7 @@ class Builder {
   }
   /// Asks for the curve of primitive i + kAhead: loops over a range read the
   /// curves in primitive order, which is spatial, not the curve array's order,
-  /// and a model larger than the cache would otherwise wait on each (builds
-  /// over a million fur curves took 10–25 % longer without it).
+  /// and a model larger than the cache would otherwise wait on each.
   static constexpr uint32_t kAhead = 16;
   void prefetch_curve(uint32_t i, uint32_t end) const {
     if (i + kAhead < end) {

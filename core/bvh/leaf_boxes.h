@@ -103,9 +103,9 @@ template <LeafLayout Leaf>
 }  // namespace detail
 #endif
 
-/// leaf_ray_scalar, inlined where the parent's children are tested (as a
-/// call it was 7 % of a traversal's instructions), the three axes in one
-/// register.
+/// leaf_ray_scalar, inlined where the parent's children are tested (an
+/// out-of-line call on every boxed-leaf child costs instructions), the three
+/// axes in one register.
 template <LeafLayout Leaf>
 [[gnu::always_inline]] inline LeafRay leaf_ray(const RayPrecomp& r, const Box3f& b) {
 #if defined(__SSE2__)

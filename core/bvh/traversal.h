@@ -56,8 +56,7 @@ struct StackEntry {
 };
 
 /// Uninitialised storage for n values: a per-ray stack of constructed entries
-/// would write all of them on every ray, which cost 40% of traversal time in
-/// perf.
+/// would write all of them on every ray (docs/performance.md).
 template <class T, int N>
 struct RawArray {
   alignas(T) unsigned char bytes[sizeof(T) * N];
@@ -291,7 +290,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           const SegmentRef own = refs[k].ref();
           const RayCurve rc = to_ray_space(r, curves[own.curve()]);
           // The hull cull, except behind oriented leaf boxes, which leave it
-          // little to cull (without it there: −2 % instructions, +3–7 % MRPS).
+          // too little to cull to pay for itself.
           if (Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
           const SegmentRef seg = own.with_curve(bvh.model_curve(uint32_t(own.curve())));
           unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
@@ -299,15 +298,12 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
           if constexpr (Count) counters.piece_tests += pieces;
         };
         // All the leaf's curves asked for at once, so that their loads overlap
-        // the test of its boxes (boxed leaves; +8–11 % MRPS incoherent, +5–10 %
-        // coherent, against asking only for those whose box the ray enters)
-        // or of the curves before them. A fixed number, 4, 8 or 16, as the
-        // hierarchy's largest leaf needs, and so past the leaf's own
-        // references into the next leaf's (or the padding after the last,
-        // kLeafRefPadding): a loop of the leaf's own count mispredicts its
-        // exit, and one of a count known only at run time is not unrolled
-        // (+1–2 % MRPS with leaves of 16; a loop to largest_leaf gained
-        // nothing); clamping the index to the leaf cost 1.5–2.3 % more.
+        // the test of its boxes (boxed leaves) or of the curves before them.
+        // A fixed number, 4, 8 or 16, as the hierarchy's largest leaf needs,
+        // and so past the leaf's own references into the next leaf's (or the
+        // padding after the last, kLeafRefPadding): a loop of the leaf's own
+        // count mispredicts its exit, one of a count known only at run time
+        // is not unrolled, and clamping the index to the leaf costs a little.
         auto prefetch_curves = [&]<unsigned N>() __attribute__((always_inline)) {
           for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[k].curve());
         };
@@ -343,8 +339,7 @@ void traverse_layout(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, Travers
     }
     if (f.n > 0) {
       // Three or more: by a sorting network of 4 keys, or of 8 at width 8
-      // (keys past f.n the largest); the insertion sort this replaces
-      // mispredicted about 8 times per ray under callgrind.
+      // (keys past f.n the largest), which has no comparisons to mispredict.
       auto order = [&]<int N>() __attribute__((always_inline)) {
         uint64_t key[N];
         for (int i = 0; i < N; ++i) key[i] = i < f.n ? entry_key(f.entry[i], i) : ~uint64_t(0);

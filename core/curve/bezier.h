@@ -12,8 +12,8 @@ namespace hb {
 
 /// One cubic Bézier curve with per-control-point radius. 64 bytes: the paper's
 /// "original curves stored once" (Section 4.2 counts them as primitive memory).
-/// (Aligning it to 64, one cache line per curve, was measured: traversal gained
-/// nothing beyond noise and the build lost 10–20 %.)
+/// (Aligned to 16, not 64: a cache line per curve gave traversal nothing and
+/// slowed the build.)
 struct alignas(16) Curve {
   std::array<Vec4f, 4> cp;  ///< 4 × 16 B: c0..c3 as (x, y, z, radius)
 };

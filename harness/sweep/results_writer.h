@@ -1,5 +1,5 @@
 // results.csv: the sweep's tidy table, one row per model × variant × θ × ray
-// kind × threads × repetition, with the columns below (README "Results").
+// kind × threads × repetition, with the columns below (docs/sweeps.md).
 // Rows are kept in memory and the whole file is rewritten through a
 // temporary and a rename after every finished build, so a killed sweep leaves
 // the last complete table, never a torn row.

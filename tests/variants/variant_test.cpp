@@ -267,7 +267,7 @@ INSTANTIATE_TEST_SUITE_P(WideFramedQuantBoxed, VariantTest, ::testing::ValuesIn(
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
 // must mostly name the same curve at nearly the same t. Incoherent rays start
-// on a fibre, where Embree's own self-hit rule differs from ours (README).
+// on a fibre, where Embree's own self-hit rule differs from ours (docs/embree.md).
 class EmbreeTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EmbreeTest, AgreesWithBruteForceOnCoherentRays) {
