@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 # scripts/count-instructions --split: one timed pass's instructions, branch misses, L1d and L2
 # misses per ray, split by the case of the traversal loop (core/bvh/traversal.h) they run in
-# and the function inlined there (node tests, leaf boxes, curve tests; "its own code" is the
-# loop's bookkeeping). From callgrind's per-instruction costs (--dump-instr=yes) and objdump's
+# and the function inlined there, through the loop's own pieces in core/bvh/traverse/ (node
+# tests, leaf boxes, curve tests; "its own code" is the loop's bookkeeping). From callgrind's per-instruction costs (--dump-instr=yes) and objdump's
 # inline chains of the uncounted traversal loops, which only timed passes run.
 #   count-instructions-split.py CALLGRIND_FILE BINARY RAYS TRAVERSAL_H
 import collections, functools, re, subprocess, sys
@@ -11,10 +11,10 @@ cg, binary, rays, source = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[
 ranges = []
 for line in subprocess.run(["nm", "-S", binary], capture_output=True, text=True, check=True).stdout.splitlines():
     f = line.split()
-    if len(f) == 4 and re.search(r"traverse_layoutILi\d+ELb0E", f[3]):
+    if len(f) == 4 and re.search(r"traverse_asILi\d+ELb0E", f[3]):
         ranges.append((int(f[0], 16), int(f[0], 16) + int(f[1], 16)))
 if not ranges:
-    sys.exit("count-instructions: no traverse_layout symbols in " + binary)
+    sys.exit("count-instructions: no traverse_as symbols in " + binary)
 # Which case of the loop a line of traversal.h belongs to.
 bounds = []
 for n, text in enumerate(open(source), 1):
@@ -23,13 +23,13 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
     elif re.search(r"^\s*default:", text):
         bounds.append((n, "dispatch"))
-    elif "// Nearest child next" in text or "auto push = " in text:
+    elif "order_children(" in text or "stack.put(" in text:
         bounds.append((n, "order, push, pop"))
-    elif "auto prefetch_node" in text:
+    elif "prefetch_node(f.ref" in text:
         bounds.append((n, "push: prefetch"))
-    elif "auto needs_frame" in text:
+    elif "auto needs_frame" in text or "needs_frame(f.ref" in text:
         bounds.append((n, "push: frames"))
-    elif "const Curve* curves = " in text:
+    elif "NodePrefetch<" in text or "RawArray<StackEntry" in text:
         bounds.append((n, "setup"))
     elif "for (;;) {" in text and not any(w == "dispatch" for _, w in bounds):
         bounds.append((n, "dispatch"))
@@ -47,8 +47,11 @@ def demangle(symbol):
         name = re.sub(r"<[^<>]*>", "", name)
     name = re.sub(r"\(.*", "", name).split()[-1]
     return name.replace("hb::", "")
-# Functions of traversal.h that are part of the loop: split by what they call.
-LOOP_HELPERS = {"detail::visit_obb"}
+# The loop's pieces (core/bvh/traverse/): split by what they call, so that a node visit's
+# cost shows as its node test and a leaf's as its boxes and curve tests.
+LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_obb", "detail::LeafTest::operator")
+def in_loop(f):
+    return bool(f) and ("traverse_as" in f or demangle(f) in LOOP_HELPERS)
 callee_of = {}
 for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
@@ -61,16 +64,16 @@ for lo, hi in ranges:
         m = re.match(r"^\s+([0-9a-f]+):\t", line)
         if m:
             after_instruction = True
-            # frames: (function, location) innermost first; the callee is the frame inlined into traverse_layout.
-            k = next((i for i, (f, _) in enumerate(frames) if f and "traverse_layout" in f), None)
+            # frames: (function, location) innermost first. The case is the line of the
+            # innermost frame of traverse_as itself (or of a lambda in it); the callee is the
+            # frame inlined into the innermost frame of the loop or its pieces.
+            k = next((i for i, (f, _) in enumerate(frames) if f and "traverse_as" in f), None)
             if k is None:
                 callee_of[int(m.group(1), 16)] = ("?", "")
             else:
                 line_no = int(frames[k][1].rsplit(":", 1)[1].split()[0])
-                callee = demangle(frames[k - 1][0]) if k > 0 and frames[k - 1][0] else ""
-                # Through the loop's own helpers to what they call (visit_obb: the OBB node test).
-                if callee in LOOP_HELPERS:
-                    callee = demangle(frames[k - 2][0]) if k > 1 and frames[k - 2][0] else ""
+                j = next(i for i, (f, _) in enumerate(frames) if in_loop(f))
+                callee = demangle(frames[j - 1][0]) if j > 0 and frames[j - 1][0] else ""
                 callee_of[int(m.group(1), 16)] = (case_of(line_no), callee)
             continue
         m = re.match(r"^(\S+)\(\):$", line)

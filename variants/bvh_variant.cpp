@@ -81,39 +81,49 @@ void BvhVariant::finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_
   report_.depth = st.depth;
   report_.sah_cost = st.sah_cost;
   report_.bvh_hash = out.hash();
+  pick_trace(out);
 }
 
-template <bool Count, bool Simd, int W>
-void BvhVariant::trace_with(const BvhOf<W>& bvh, std::span<const Ray> rays, std::span<Hit> hits,
-                            TraversalCounters* total) const {
+template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf>
+void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std::span<Hit> hits,
+                             TraversalCounters* total) {
+  const BvhOf<W>& bvh = [&]() -> const BvhOf<W>& {
+    if constexpr (W == 8) return v.bvh8_;
+    else return v.bvh_;
+  }();
   tbb::combinable<TraversalCounters> per_thread;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
     TraversalCounters local;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
-      traverse<Count, Simd>(bvh, RayPrecomp(rays[i]), hits[i], local);
+      traverse_as<W, Count, Simd, Quant, Leaf>(bvh, RayPrecomp(rays[i]), hits[i], local);
     }
     if constexpr (Count) per_thread.local() += local;
   });
   if constexpr (Count) per_thread.combine_each([&](const TraversalCounters& c) { *total += c; });
 }
 
-template <bool Count>
-void BvhVariant::trace_any(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const {
-  if (width_ == 8) {
-    if (simd_) trace_with<Count, true>(bvh8_, rays, hits, total);
-    else trace_with<Count, false>(bvh8_, rays, hits, total);
-  } else {
-    if (simd_) trace_with<Count, true>(bvh_, rays, hits, total);
-    else trace_with<Count, false>(bvh_, rays, hits, total);
-  }
+template <int W>
+void BvhVariant::pick_trace(const BvhOf<W>& bvh) {
+  auto pick = [&]<bool Simd>() {
+    with_layout(traversal_layout(bvh), [&]<QuantFrames Q, LeafLayout L>() {
+      trace_ = &trace_tiles<false, Simd, W, Q, L>;
+      trace_counted_ = &trace_tiles<true, Simd, W, Q, L>;
+    });
+  };
+  if (simd_) pick.template operator()<true>();
+  else pick.template operator()<false>();
 }
 
-void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const { trace_any<false>(rays, hits, nullptr); }
+void BvhVariant::trace(std::span<const Ray> rays, std::span<Hit> hits) const {
+  if (!trace_) throw Error(name_ + ": traced before it was built");
+  trace_(*this, rays, hits, nullptr);
+}
 
 std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const {
+  if (!trace_counted_) throw Error(name_ + ": traced before it was built");
   TraversalCounters total;
-  trace_any<true>(rays, hits, &total);
+  trace_counted_(*this, rays, hits, &total);
   return total;
 }
 
@@ -121,26 +131,28 @@ std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> 
 
 namespace hb {
 std::vector<VariantOption> bvh_variant_options(bool quantized) {
-  std::vector<VariantOption> options = {{"kernel", "string", "\"simd\"",
-           "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
-           "Both give the same hits bit for bit",
-           {"\"simd\"", "\"scalar\""}},
-          {"leaf", "string", "\"refs\"",
-           "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
-           "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
-           "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
-           {"\"refs\"", "\"boxes\"", "\"obbs\""}},
-          {"width", "integer", "4",
-           "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
-           "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide AVX node tests",
-           {"4", "8"}}};
+  using T = OptionType;
+  std::vector<VariantOption> options = {
+      {"kernel", T::string, "simd",
+       "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
+       "Both give the same hits bit for bit",
+       {"simd", "scalar"}},
+      {"leaf", T::string, "refs",
+       "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
+       "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
+       "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
+       {"refs", "boxes", "obbs"}},
+      {"width", T::integer, 4,
+       "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
+       "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide AVX node tests",
+       {4, 8}}};
   if (quantized)
-    options.push_back({"quant_frame", "string", "\"parent\"",
+    options.push_back({"quant_frame", T::string, "parent",
                        "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
                        "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "
                        "(24 B more, as Embree's quantized BVH8 nodes), so nothing is carried and children are coded in the "
                        "union of their own boxes",
-                       {"\"parent\"", "\"own\""}});
+                       {"parent", "own"}});
   return options;
 }
 

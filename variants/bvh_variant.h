@@ -5,6 +5,7 @@
 
 #include "core/bvh/binned_sah_builder.h"
 #include "core/bvh/node_writer.h"
+#include "core/bvh/traversal.h"
 #include "variants/variant.h"
 
 namespace hb {
@@ -36,10 +37,14 @@ class BvhVariant final : public Variant {
   template <int W>
   void finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves,
                     unsigned levels, const LayoutConfig& layout, const SahCosts& costs);
-  template <bool Count, bool Simd, int W>
-  void trace_with(const BvhOf<W>& bvh, std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
-  template <bool Count>
-  void trace_any(std::span<const Ray> rays, std::span<Hit> hits, TraversalCounters* total) const;
+  /// Traces rays into hits, summing counters into *total when counting.
+  using TraceFn = void (*)(const BvhVariant&, std::span<const Ray>, std::span<Hit>, TraversalCounters*);
+  template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf>
+  static void trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std::span<Hit> hits,
+                          TraversalCounters* total);
+  /// The trace functions of the hierarchy just built, uncounted and counted.
+  template <int W>
+  void pick_trace(const BvhOf<W>& bvh);
 
   Composition comp_;
   std::string name_;  ///< the registry name, for its declared options
@@ -47,6 +52,8 @@ class BvhVariant final : public Variant {
   unsigned width_ = 4;  ///< option "width": 4 (bvh_) or 8 (bvh8_); the other stays empty
   Bvh bvh_;
   Bvh8 bvh8_;
+  /// Chosen when it is built, so that no ray asks the width, kernel or layout.
+  TraceFn trace_ = nullptr, trace_counted_ = nullptr;
   BuildReport report_;
 };
 

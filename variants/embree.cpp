@@ -63,11 +63,14 @@ std::string capture_stdout(const std::function<void()>& f) {
 
 /// The options both Embree variants accept (trace's --hair-accel, --max-isa, --packets).
 std::vector<VariantOption> embree_options() {
-  return {{"hair_accel", "string", "\"default\"",
-           "Embree's hair BVH: default (its choice for the ISA), bvh4obb.virtualcurve4v, "
-           "bvh4obb.virtualcurve4i, bvh4obb.virtualcurve8i or bvh8obb.virtualcurve8v"},
-          {"max_isa", "string", "\"\"", "cap Embree's ISA (sse2, sse4.2, avx, avx2, avx512); empty = the best"},
-          {"packets", "bool", "false", "trace 8-ray packets (rtcIntersect8) instead of single rays"}};
+  std::vector<nlohmann::json> accels(std::begin(kHairAccels), std::end(kHairAccels));
+  std::string accel_list;
+  for (size_t i = 1; i < accels.size(); ++i)
+    accel_list += (i == 1 ? "" : (i + 1 == accels.size() ? " or " : ", ")) + accels[i].get<std::string>();
+  return {{"hair_accel", OptionType::string, "default",
+           "Embree's hair BVH: default (its choice for the ISA), " + accel_list, accels},
+          {"max_isa", OptionType::string, "", "cap Embree's ISA (sse2, sse4.2, avx, avx2, avx512); empty = the best"},
+          {"packets", OptionType::boolean, false, "trace 8-ray packets (rtcIntersect8) instead of single rays"}};
 }
 
 const VariantInfo& embree_info(bool compact) { return find_variant(compact ? "embree-compact" : "embree"); }
@@ -81,12 +84,8 @@ class EmbreeVariant final : public Variant {
     release();
     report_ = {};
     const VariantInfo& info = embree_info(compact_);
+    // option_value refuses an accel outside kHairAccels, the option's choices.
     std::string accel = option_value(info, params.options, "hair_accel").get<std::string>();
-    if (std::find(std::begin(kHairAccels), std::end(kHairAccels), accel) == std::end(kHairAccels)) {
-      std::string known;
-      for (const char* a : kHairAccels) known += std::string(known.empty() ? "" : ", ") + a;
-      throw Error("embree: unknown hair_accel '" + accel + "'; known: " + known);
-    }
     std::string max_isa = option_value(info, params.options, "max_isa").get<std::string>();
     packets_ = option_value(info, params.options, "packets").get<bool>();
     // verbose=2 makes Embree print its BVH statistics at commit (node counts

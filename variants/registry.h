@@ -11,19 +11,32 @@
 
 namespace hb {
 
-/// A key a variant accepts in VariantParams::options (and in a sweep config's
-/// variant entry): declared once, with its type and default, beside the variant.
+/// The JSON type an option's values have.
+enum class OptionType { string, boolean, integer };
+
+/// A key a variant accepts in VariantParams::options, declared once beside
+/// the variant: the sweep config's parsing and validation, `sweep --keys` and
+/// configs/README.md, `hairbench variants` and `trace`'s command-line flags
+/// are all made from this declaration.
 struct VariantOption {
   std::string key;
-  std::string type;          ///< "string", "bool" or "integer"
-  std::string default_json;  ///< the default as JSON text, e.g. "\"default\"" or "false"
+  OptionType type = OptionType::string;
+  nlohmann::json default_value;
   std::string doc;
-  /// The values it may take, as JSON text (e.g. "4", "\"refs\""); empty: any of its type.
-  /// A sweep config with another value fails as it is read, not at the build.
-  std::vector<std::string> choices = {};
+  /// The values it may take; empty: any of its type. A sweep config with
+  /// another value fails as it is read, not at the build.
+  std::vector<nlohmann::json> choices = {};
+
+  /// "string", "bool" or "integer", as configs/README.md names the type.
+  std::string type_name() const;
+  /// Its command-line flag: "--" and the key with '-' for '_' (hair_accel: --hair-accel).
+  std::string flag() const;
   /// Why `value` is not one this option takes ("expected integer, got …",
   /// "must be one of 4, 8, got 6"), or empty if it is.
   std::string refusal(const nlohmann::json& value) const;
+  /// The value of a command-line flag's text: a string as it is, an integer
+  /// parsed; throws hb::Error naming the flag if it is not of the type.
+  nlohmann::json from_text(const std::string& text) const;
 };
 
 struct VariantInfo {
@@ -42,6 +55,15 @@ struct VariantInfo {
 /// hb::Error if the variant declares no such key or the value is one the
 /// option refuses (VariantOption::refusal).
 nlohmann::json option_value(const VariantInfo& info, const nlohmann::json& options, const std::string& key);
+
+/// Every option some registered variant declares, once per key (the first
+/// declaration; variants sharing a key declare it alike), with the names of
+/// the variants that take it, in registry order.
+struct DeclaredOption {
+  VariantOption option;
+  std::vector<std::string> variants;
+};
+std::vector<DeclaredOption> declared_options();
 
 /// All variants, in the order `hairbench variants` lists them.
 const std::vector<VariantInfo>& variant_registry();

@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/bvh/bvh.h"
-#include "core/bvh/traversal.h"
+#include "core/bvh/memory_bytes.h"
+#include "core/bvh/traverse/counters.h"
 #include "core/curve/bezier.h"
 #include "core/ray/ray.h"
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -25,10 +26,9 @@ void add_trace(CLI::App& app) {
     VariantParams params;
     float theta = 0;
     unsigned threads = 0, warmup = 0, repetitions = 1;
-    std::string hair_accel = "default", max_isa, leaf;
-    std::optional<std::string> quant_frame;
-    std::optional<unsigned> width;
-    bool packets = false;
+    /// The variants' own options by key, as given on the command line.
+    std::map<std::string, std::string> option_text;
+    std::map<std::string, bool> option_flag;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("trace", "build a variant over the model, trace a ray file, write the hits");
@@ -39,19 +39,21 @@ void add_trace(CLI::App& app) {
   sub->add_option("--leaf-size", args->params.leaf_size, "most primitives per leaf (1-16)")->capture_default_str();
   sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_option("--seed", args->params.seed, "seed of the build's random choices")->capture_default_str();
-  sub->add_option("--hair-accel", args->hair_accel, "embree only: default, bvh4obb.virtualcurve4v, bvh4obb.virtualcurve4i, "
-                                                    "bvh4obb.virtualcurve8i or bvh8obb.virtualcurve8v")->capture_default_str();
-  sub->add_option("--max-isa", args->max_isa, "embree only: cap Embree's ISA (sse2, sse4.2, avx, avx2, ...)");
-  sub->add_flag("--packets", args->packets, "embree only: trace 8-ray packets (rtcIntersect8)");
-  sub->add_option("--leaf", args->leaf,
-                  "our BVH variants only: refs (the paper's leaves, the default), boxes (every segment also "
-                  "gets an 8-bit box in its leaf's frame) or obbs (an oriented box per segment); "
-                  "`hairbench sweep --keys` says more");
-  // The variant checks these values against the choices it declares (`sweep --keys`), as for --leaf.
-  sub->add_option("--width", args->width, "our BVH variants only: children per inner node, 4 (the paper's, the default) or 8");
-  sub->add_option("--quant-frame", args->quant_frame,
-                  "quantized variants only: parent (the paper's nodes, coded in the box their parent keeps, the "
-                  "default) or own (our extension: each node stores its own frame, 24 B more)");
+  // One flag per option a variant declares (registry.h), made from that
+  // declaration; each says which variants take it.
+  for (const DeclaredOption& d : declared_options()) {
+    const VariantOption& o = d.option;
+    const bool ours = std::all_of(d.variants.begin(), d.variants.end(),
+                                  [](const std::string& n) { return find_variant(n).exact; });
+    std::string who;
+    for (const std::string& n : d.variants) who += (who.empty() ? "" : ", ") + n;
+    if (ours && d.variants.size() == size_t(std::count_if(variant_registry().begin(), variant_registry().end(),
+                                                           [](const VariantInfo& v) { return v.exact; })))
+      who = "our BVH variants";
+    std::string help = who + " only: " + o.doc + " (default " + o.default_value.dump() + ")";
+    if (o.type == OptionType::boolean) sub->add_flag(o.flag(), args->option_flag[o.key], help);
+    else sub->add_option(o.flag(), args->option_text[o.key], help);
+  }
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
@@ -59,32 +61,21 @@ void add_trace(CLI::App& app) {
   sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
   add_threads(*sub, args->threads);
   sub->callback([args, sub] {
-    // The options only variants take, each with the value to pass (none when
-    // not given and without a default of ours to pass). Each goes to the
-    // variants that declare it; one given on the command line to brute force,
-    // or to a variant without it, is an error, not ignored. Checked before any
-    // file is read.
-    using Value = std::optional<nlohmann::json>;
-    auto text = [](const std::string& t) { return t.empty() ? Value() : Value(t); };
-    const struct {
-      const char* flag;
-      const char* key;
-      Value value;
-    } flags[] = {{"--hair-accel", "hair_accel", args->hair_accel},
-                 {"--max-isa", "max_isa", text(args->max_isa)},
-                 {"--packets", "packets", args->packets},
-                 {"--leaf", "leaf", text(args->leaf)},
-                 {"--width", "width", args->width ? Value(*args->width) : Value()},
-                 {"--quant-frame", "quant_frame", args->quant_frame ? Value(*args->quant_frame) : Value()}};
+    // A variant option goes to the variant when it declares it; one given to
+    // brute force, or to a variant without it, is an error, not ignored.
+    // Checked before any file is read.
     const VariantInfo* info = args->variant == kBruteForce ? nullptr : &find_variant(args->variant);
     VariantParams& p = args->params;
-    for (const auto& f : flags) {
+    for (const DeclaredOption& d : declared_options()) {
+      const VariantOption& o = d.option;
+      if (!sub->count(o.flag())) continue;
       const bool declared = info && std::any_of(info->options.begin(), info->options.end(),
-                                                [&](const VariantOption& o) { return o.key == f.key; });
-      if (declared && f.value) p.options[f.key] = *f.value;
-      else if (!declared && sub->count(f.flag))
-        throw Error((info ? info->name : std::string(kBruteForce)) + " takes no " + f.flag +
+                                                [&](const VariantOption& x) { return x.key == o.key; });
+      if (!declared)
+        throw Error((info ? info->name : std::string(kBruteForce)) + " takes no " + o.flag() +
                     " (see `hairbench trace --help`)");
+      p.options[o.key] = o.type == OptionType::boolean ? nlohmann::json(args->option_flag[o.key])
+                                                       : o.from_text(args->option_text[o.key]);
     }
     if (info && info->uses_theta) {
       if (!(args->theta > 0)) throw Error("variant " + info->name + " is built over Bθ: give --theta");
@@ -131,7 +122,8 @@ void add_variants(CLI::App& app) {
     std::vector<std::pair<std::string, std::string>> groups;  // option list, variant names
     for (const VariantInfo& v : variant_registry()) {
       std::string list;
-      for (const VariantOption& o : v.options) list += (list.empty() ? "" : ", ") + o.key + " (default " + o.default_json + ")";
+      for (const VariantOption& o : v.options)
+        list += (list.empty() ? "" : ", ") + o.key + " (default " + o.default_value.dump() + ")";
       if (list.empty()) continue;
       auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == list; });
       if (g == groups.end()) groups.emplace_back(list, v.name);

@@ -72,7 +72,7 @@ std::string config_keys_markdown() {
     if (v.options.empty()) continue;
     md << "\n### `variants[]` options of `" << v.name << "`\n\n| key | type | default | meaning |\n|---|---|---|---|\n";
     for (const VariantOption& o : v.options)
-      md << "| `" << o.key << "` | " << o.type << " | `" << o.default_json << "` | " << o.doc << " |\n";
+      md << "| `" << o.key << "` | " << o.type_name() << " | `" << o.default_value.dump() << "` | " << o.doc << " |\n";
   }
   return md.str();
 }
@@ -240,7 +240,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
     check_leaf_size(s, v.leaf_size);
   }
   for (const VariantOption& o : info->options) {
-    json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
+    json value = obj.contains(o.key) ? obj[o.key] : o.default_value;
     if (std::string why = o.refusal(value); !why.empty()) s.fail(s.at(o.key), why);
     v.options[o.key] = value;
     s.as_run[o.key] = value;
