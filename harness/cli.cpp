@@ -3,8 +3,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "core/curve/theta_search.h"
 #include "core/error.h"
 #include "core/hair/load.h"
+#include "harness/sweep/results_writer.h"
 
 namespace hb::cli {
 
@@ -17,6 +19,24 @@ void ModelArgs::add_to(CLI::App& app) {
 }
 
 HairModel ModelArgs::load() const { return load_model(path, LoadOptions{radius, densify, seed}); }
+
+void ThetaArgs::add_to(CLI::App& app, const std::string& theta_help, bool theta_default) {
+  CLI::Option* t = app.add_option("--theta", theta, theta_help)->check(CLI::PositiveNumber);
+  if (theta_default) t->capture_default_str();
+  app.add_option("--segments-per-curve", segments_per_curve,
+                 "instead of --theta: the θ whose Algorithm 1 segment count is closest to X × curves of this "
+                 "model (X ≥ 1; a tie goes to fewer segments)")
+      ->excludes(t);
+}
+
+float ThetaArgs::resolve(const std::vector<Curve>& curves) const {
+  if (!segments_per_curve) return theta;
+  ThetaForCount found = theta_for_segments_per_curve(SegmentCounter(curves), *segments_per_curve);
+  std::cerr << "segments per curve " << *segments_per_curve << ": θ=" << theta_text(found.theta) << " gives "
+            << found.segments << " segments over " << curves.size() << " curves ("
+            << double(found.segments) / double(curves.size()) << " per curve)\n";
+  return found.theta;
+}
 
 void add_threads(CLI::App& app, unsigned& threads) {
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();

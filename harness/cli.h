@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,20 @@ struct ModelArgs {
 
   void add_to(CLI::App& app);
   HairModel load() const;
+};
+
+/// θ of Algorithm 1 for the variants over Bθ: --theta in model units, or
+/// --segments-per-curve X, the θ whose segment count is closest to X × curves
+/// on this model (core/curve/theta_search.h). At most one of them.
+struct ThetaArgs {
+  float theta = 0;  ///< the default, if the command has one
+  std::optional<double> segments_per_curve;
+
+  void add_to(CLI::App& app, const std::string& theta_help, bool theta_default = false);
+  bool given() const { return theta > 0 || segments_per_curve; }
+  /// The θ: --theta's, or the one found for --segments-per-curve on these
+  /// curves (printed on stderr with the count it gives).
+  float resolve(const std::vector<Curve>& curves) const;
 };
 
 /// Adds --threads (0 = all cores) and returns the variable it fills.

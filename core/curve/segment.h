@@ -2,7 +2,10 @@
 // Algorithm 1) and the 64-bit segment reference that replaces stored segments.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cassert>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -69,6 +72,30 @@ inline unsigned find_subdivision_level(const Curve& c, float theta, unsigned lev
                     find_subdivision_level(right, theta, level + 1, max_level));
   }
   return level;
+}
+
+/// Algorithm 1's level of a curve for every θ at once: t[k − 1] is the θ below
+/// which the recursion goes at least k levels deep (FINDSUBD recurses at a
+/// segment while d_max > θ, so level ≥ k iff some path of k nested halves has
+/// every d_max > θ: t[k − 1] is the largest such path's smallest d_max). Then
+/// find_subdivision_level(c, θ) = #{k : t[k − 1] > θ}, for the same floats.
+/// Entries past max_level are −∞; a NaN d_max stops a path, as in FINDSUBD.
+inline std::array<float, kMaxSubdivisionLevel> subdivision_thresholds(const Curve& c,
+                                                                      unsigned max_level = kMaxSubdivisionLevel) {
+  std::array<float, kMaxSubdivisionLevel> t;
+  t.fill(-INFINITY);
+  auto visit = [&](auto& self, const Curve& s, unsigned depth, float path_min) -> void {
+    if (depth >= t.size()) return;  // max_level above the cap
+    const float d = curvature_dmax(s);
+    path_min = std::isnan(d) ? -INFINITY : std::min(path_min, d);
+    t[depth] = std::max(t[depth], path_min);
+    if (depth + 1 >= max_level || !(path_min > -INFINITY)) return;
+    auto [left, right] = split(s, 0.5f);
+    self(self, left, depth + 1, path_min);
+    self(self, right, depth + 1, path_min);
+  };
+  if (max_level > 0) visit(visit, c, 0, INFINITY);
+  return t;
 }
 
 /// The segments B_θ of all curves, in curve order then offset order. θ = ∞

@@ -1,9 +1,11 @@
 // hairbench info: what a model holds, as JSON: sizes, bounds, radii, the
-// curvature d_max and how many segments Algorithm 1 makes per θ.
+// curvature d_max and how many segments Algorithm 1 makes per θ, or the θ that
+// gives a number of segments per curve.
 #include <algorithm>
 #include <cmath>
 
 #include "core/curve/segment.h"
+#include "core/curve/theta_search.h"
 #include "harness/cli.h"
 
 namespace hb::cli {
@@ -12,13 +14,18 @@ void add_info(CLI::App& app) {
   struct Args {
     ModelArgs model;
     std::vector<float> thetas;
+    std::vector<double> per_curve;
     std::string out = "-";
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("info", "print a model's statistics as JSON");
   args->model.add_to(*sub);
-  sub->add_option("--theta", args->thetas, "θ to report segments per curve for (repeatable)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* theta = sub->add_option("--theta", args->thetas, "θ to report segments per curve for (repeatable)")
+                           ->check(CLI::PositiveNumber);
+  sub->add_option("--segments-per-curve", args->per_curve,
+                  "instead of --theta: find the θ whose segment count is closest to X × curves, and report it "
+                  "(repeatable)")
+      ->excludes(theta);
   sub->add_option("--out", args->out, "output file (- = stdout)")->capture_default_str();
   sub->callback([args] {
     HairModel m = args->model.load();
@@ -46,6 +53,14 @@ void add_info(CLI::App& app) {
     for (float t : args->thetas) {
       size_t n = subdivide_curves(curves, t).size();
       seg.push_back({{"theta", t}, {"segments", n}, {"per_curve", double(n) / double(curves.size())}});
+    }
+    if (!args->per_curve.empty()) {
+      SegmentCounter counter(curves);
+      for (double x : args->per_curve) {
+        ThetaForCount found = theta_for_segments_per_curve(counter, x);
+        seg.push_back({{"segments_per_curve", x}, {"theta", found.theta}, {"segments", found.segments},
+                       {"per_curve", double(found.segments) / double(curves.size())}});
+      }
     }
     j["segments"] = seg;
     write_json(args->out, j);

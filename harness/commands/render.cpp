@@ -14,7 +14,7 @@ void add_render(CLI::App& app) {
     ModelArgs model;
     std::string variant = "woop-b", out;
     VariantParams params;
-    float theta = 0;
+    ThetaArgs theta;
     unsigned width = 1024, height = 1024, threads = 0;
     uint64_t max_cost = 0;
     bool heatmap = false;
@@ -24,7 +24,7 @@ void add_render(CLI::App& app) {
       "render", "picture of a model through a variant (.png or .exr): shaded hair, or --heatmap of traversal cost");
   args->model.add_to(*sub);
   sub->add_option("--variant", args->variant, "a name from `hairbench variants`")->capture_default_str();
-  sub->add_option("--theta", args->theta, "θ for variants over Bθ")->check(CLI::PositiveNumber);
+  args->theta.add_to(*sub, "θ for variants over Bθ");
   sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_option("--width", args->width, "image width (the coherent rays' camera)")->capture_default_str();
   sub->add_option("--height", args->height, "image height")->capture_default_str();
@@ -34,12 +34,11 @@ void add_render(CLI::App& app) {
                                                 "to compare variants at one scale")->capture_default_str();
   add_threads(*sub, args->threads);
   sub->callback([args] {
-    auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
     const VariantInfo& info = find_variant(args->variant);
-    if (info.uses_theta) {
-      if (!(args->theta > 0)) throw Error("variant " + info.name + " is built over Bθ: give --theta");
-      args->params.theta = args->theta;
-    }
+    if (info.uses_theta && !args->theta.given())
+      throw Error("variant " + info.name + " is built over Bθ: give --theta or --segments-per-curve");
+    auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
+    if (info.uses_theta) args->params.theta = args->theta.resolve(*curves);
     RaySetConfig rc;
     rc.width = args->width;
     rc.height = args->height;

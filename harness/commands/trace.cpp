@@ -23,7 +23,7 @@ void add_trace(CLI::App& app) {
     ModelArgs model;
     std::string variant, rays, out, stats;
     VariantParams params;
-    float theta = 0;
+    ThetaArgs theta;
     unsigned threads = 0, warmup = 0, repetitions = 1;
     std::string hair_accel = "default", max_isa, leaf;
     std::optional<std::string> quant_frame;
@@ -34,8 +34,8 @@ void add_trace(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("trace", "build a variant over the model, trace a ray file, write the hits");
   args->model.add_to(*sub);
   sub->add_option("--variant", args->variant, "brute-force, or a name from `hairbench variants`")->required();
-  sub->add_option("--theta", args->theta, "θ of Algorithm 1 for Bθ variants, model units (required for them)")
-      ->check(CLI::PositiveNumber);
+  args->theta.add_to(*sub, "θ of Algorithm 1 for Bθ variants, model units (this or --segments-per-curve is "
+                           "required for them)");
   sub->add_option("--leaf-size", args->params.leaf_size, "most primitives per leaf (1-16)")->capture_default_str();
   sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_option("--seed", args->params.seed, "seed of the build's random choices")->capture_default_str();
@@ -86,12 +86,12 @@ void add_trace(CLI::App& app) {
         throw Error((info ? info->name : std::string(kBruteForce)) + " takes no " + f.flag +
                     " (see `hairbench trace --help`)");
     }
-    if (info && info->uses_theta) {
-      if (!(args->theta > 0)) throw Error("variant " + info->name + " is built over Bθ: give --theta");
-      p.theta = args->theta;
-    }
+    const bool over_bt = info && info->uses_theta;
+    if (over_bt && !args->theta.given())
+      throw Error("variant " + info->name + " is built over Bθ: give --theta or --segments-per-curve");
     std::vector<Ray> rays = read_rays(args->rays);
     auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
+    if (over_bt) p.theta = args->theta.resolve(*curves);
     TraceResult result;
     std::unique_ptr<Variant> v;
     with_threads(args->threads, [&] {
@@ -110,6 +110,7 @@ void add_trace(CLI::App& app) {
     write_hits(args->out, result.hits);
     nlohmann::json j = stats_json(args->variant, p, v ? &v->report() : nullptr, result, rays.size());
     j["threads"] = args->threads ? args->threads : unsigned(tbb::info::default_concurrency());
+    if (over_bt && args->theta.segments_per_curve) j["segments_per_curve"] = *args->theta.segments_per_curve;
     if (!args->stats.empty()) write_json(args->stats, j);
     std::cerr << args->variant << ": " << rays.size() << " rays, " << result.hit_count() << " hits, "
               << result.mrps() << " MRPS\n";

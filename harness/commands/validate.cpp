@@ -16,7 +16,7 @@ void add_validate(CLI::App& app) {
     ModelArgs model;
     std::string rays;
     std::vector<std::string> variants;
-    float theta = 0.025f;
+    ThetaArgs theta{0.025f, {}};
     unsigned levels = 3, threads = 0;
     bool json = false;
   };
@@ -27,7 +27,7 @@ void add_validate(CLI::App& app) {
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--variants", args->variants, "comma-separated variants, brute-force included (default: all registered)")
       ->delimiter(',');
-  sub->add_option("--theta", args->theta, "θ for the Bθ variants")->capture_default_str()->check(CLI::PositiveNumber);
+  args->theta.add_to(*sub, "θ for the Bθ variants", true);
   sub->add_option("--levels", args->levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON instead of a table");
   add_threads(*sub, args->threads);
@@ -36,6 +36,7 @@ void add_validate(CLI::App& app) {
     auto curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(args->model.load()));
     if (args->variants.empty())
       for (const VariantInfo& v : variant_registry()) args->variants.push_back(v.name);
+    const float theta = args->theta.resolve(*curves);
     std::vector<std::vector<Hit>> hits;
     with_threads(args->threads, [&] {
       for (const std::string& name : args->variants) {
@@ -46,7 +47,7 @@ void add_validate(CLI::App& app) {
         const VariantInfo& info = find_variant(name);
         VariantParams p;
         p.levels = args->levels;
-        if (info.uses_theta) p.theta = args->theta;
+        if (info.uses_theta) p.theta = theta;
         std::unique_ptr<Variant> v = info.make();
         v->build(curves, p);
         hits.push_back(trace_rays(*v, rays, 0, 1).hits);
