@@ -1,6 +1,7 @@
 #include "harness/sweep/config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,13 +38,15 @@ const std::vector<ConfigKey>& config_keys() {
       {"models[]", "radius", "number", "0", "strand radius in model units (required for .tfx; for .hair > 0 replaces the file's thickness)"},
       {"models[]", "densify", "integer", "0", "add this many follower strands around every strand"},
       {"models[]", "model_seed", "integer", "1", "seed of densify"},
-      {"models[]", "thetas", "number list", "[]", "θ of Algorithm 1 (model units, each > 0) for the variants built per θ; required when there are any"},
+      {"models[]", "thetas", "number list", "[]", "θ of Algorithm 1 (model units, each > 0) for the variants built per θ; this or segments_per_curve is required when there are any"},
+      {"models[]", "segments_per_curve", "number list", "null", "instead of thetas: segments per curve X (each ≥ 1), built at the θ whose Algorithm 1 segment count is closest to X × curves of this model (a tie goes to fewer segments); the `theta` column holds that θ, `segments_per_curve` X"},
       {"models[].generate", "style", "string", "", "wavy, curly or fur"},
       {"models[].generate", "strands", "integer", "0", "strands to generate (0 = the paper's count: wavy 34000, curly 45000, fur 250000)"},
       {"models[].generate", "seed", "integer", "1", "seed of the generator"},
       {"variants[]", "name", "string", "", "registry name (`hairbench variants`)"},
       {"variants[]", "label", "string", "null", "the `variant` column (default: name); needed to run one variant twice with different options"},
       {"variants[]", "leaf_size", "integer", "null", "most primitives per BVH leaf for this variant (1-16; default: the sweep's leaf_size)"},
+      {"variants[]", "fit_memory_of", "string or number", "null", "variants built per θ only: also build this variant at the finest θ whose mem_total does not exceed a budget, found by bisection with real builds (within 1 % of it, or a θ step below 1e-3 of θ): the label of a variant not built per θ (its memory on the same model, e.g. \"embree\") or a number of MB (10^6 bytes); rows as any other, with `fit_memory_of` naming the budget (the label, or e.g. `45.0MB`)"},
       {"rays", "coherent", "object or null", "{}", "primary rays of the model's camera in 8×8 tiles; null = not run"},
       {"rays", "incoherent", "object or null", "{}", "one secondary ray per primary hit, uniform directions; null = not run"},
       {"rays.coherent", "width", "integer", "1024", "image width in pixels"},
@@ -109,6 +112,9 @@ class Section {
     as_run[std::string(key)] = v;
     return v;
   }
+  /// Like get, but a key left out is not recorded in as_run: keys added
+  /// later keep the as_run (and so --resume) of configs without them.
+  json optional(std::string_view key) { return j_.contains(key) ? get(key) : json(); }
   std::string string(std::string_view key) {
     json v = get(key);
     return v.is_null() ? std::string() : v.get<std::string>();
@@ -146,6 +152,7 @@ class Section {
     bool ok = true;
     if (type == "string") ok = v.is_string();
     else if (type == "number") ok = v.is_number();
+    else if (type == "string or number") ok = v.is_string() || v.is_number();
     else if (type == "integer") ok = is_count(v);
     else if (type == "bool") ok = v.is_boolean();
     else if (type.starts_with("object")) ok = v.is_object();
@@ -207,6 +214,17 @@ ModelConfig parse_model(const json& j, const std::string& path, const std::strin
       s.fail(index_path(s.at("thetas"), i), "θ " + thetas[i].dump() + " is listed twice");
     m.thetas.push_back(t);
   }
+  json per_curve = s.optional("segments_per_curve");
+  if (!per_curve.is_null() && !thetas.empty())
+    s.fail(path, "give one of \"thetas\" and \"segments_per_curve\", not both");
+  for (size_t i = 0; i < per_curve.size(); ++i) {
+    double x = per_curve[i].get<double>();
+    if (!(x >= 1) || !std::isfinite(x))
+      s.fail(index_path(s.at("segments_per_curve"), i), "must be ≥ 1 and finite (one segment per curve is B), got " + per_curve[i].dump());
+    if (std::find(m.segments_per_curve.begin(), m.segments_per_curve.end(), x) != m.segments_per_curve.end())
+      s.fail(index_path(s.at("segments_per_curve"), i), per_curve[i].dump() + " is listed twice");
+    m.segments_per_curve.push_back(x);
+  }
   as_run = s.as_run;
   return m;
 }
@@ -238,6 +256,17 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
   if (json ls = s.get("leaf_size"); !ls.is_null()) {
     v.leaf_size = ls.get<unsigned>();
     check_leaf_size(s, v.leaf_size);
+  }
+  if (json fit = s.optional("fit_memory_of"); !fit.is_null()) {
+    if (!info->uses_theta) s.fail(s.at("fit_memory_of"), v.name + " is not built per θ: only a Bθ variant can be fitted to a memory budget");
+    if (fit.is_number()) {
+      v.fit_memory_mb = fit.get<double>();
+      if (!(*v.fit_memory_mb > 0) || !std::isfinite(*v.fit_memory_mb)) s.fail(s.at("fit_memory_of"), "a budget in MB must be > 0, got " + fit.dump());
+      v.fit_memory_of = fit.dump() + "MB";
+    } else {
+      v.fit_memory_of = fit.get<std::string>();  // a label: checked once every variant is read
+      if (v.fit_memory_of.empty()) s.fail(s.at("fit_memory_of"), "must not be empty");
+    }
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : json::parse(o.default_json);
@@ -301,8 +330,19 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
   }
   if (any_theta)
     for (size_t i = 0; i < c.models.size(); ++i)
-      if (c.models[i].thetas.empty())
-        top.fail(index_path("models", i) + ".thetas", "empty, but the config has variants built per θ");
+      if (c.models[i].thetas.empty() && c.models[i].segments_per_curve.empty())
+        top.fail(index_path("models", i) + ".thetas",
+                 "empty, and no \"segments_per_curve\", but the config has variants built per θ; give one of them");
+  for (size_t i = 0; i < c.variants.size(); ++i) {
+    const VariantConfig& v = c.variants[i];
+    if (v.fit_memory_of.empty() || v.fit_memory_mb) continue;
+    std::string path = index_path("variants", i) + ".fit_memory_of";
+    auto budget = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == v.fit_memory_of; });
+    if (budget == c.variants.end())
+      top.fail(path, "'" + v.fit_memory_of + "' is not the label of a variant in this config, nor a number of MB");
+    if (find_variant(budget->name).uses_theta)
+      top.fail(path, "'" + v.fit_memory_of + "' is built per θ, so it has no one memory per model; name a variant that is not (e.g. embree)");
+  }
 
   Section rays(top.get("rays"), "rays", "rays", source);
   c.coherent = parse_rays(rays, "coherent", nullptr, source, rays.as_run["coherent"]);

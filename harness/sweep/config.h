@@ -45,6 +45,7 @@ struct ModelConfig {
   unsigned densify = 0;
   uint64_t model_seed = 1;
   std::vector<float> thetas;
+  std::vector<double> segments_per_curve;  ///< instead of thetas: θ found per model (core/curve/theta_search.h)
 };
 
 struct VariantConfig {
@@ -52,6 +53,10 @@ struct VariantConfig {
   std::string name;   ///< registry name
   nlohmann::json options = nlohmann::json::object();  ///< every declared option, defaults filled in
   unsigned leaf_size = 0;  ///< most primitives per leaf: its own, else the sweep's
+  /// The `fit_memory_of` column: a variant's label, or "<MB>MB"; empty: no
+  /// build fitted to a memory budget.
+  std::string fit_memory_of;
+  std::optional<double> fit_memory_mb;  ///< the budget when given as a number
 };
 
 struct RayKindConfig {

@@ -1,10 +1,12 @@
 #include "harness/sweep/results_writer.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -13,7 +15,7 @@ namespace hb {
 
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> cols = {
-      "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays", "threads",
+      "model", "style", "curves", "segments", "variant", "base_variant", "theta", "segments_per_curve", "fit_memory_of", "ray_kind", "rays", "threads",
       "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
       "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
       "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth",
@@ -23,6 +25,9 @@ const std::vector<std::string>& result_columns() {
 }
 
 namespace {
+/// Columns added after results.csv files were first kept: an older file may lack them.
+const std::set<std::string> kLaterColumns = {"segments_per_curve", "fit_memory_of"};
+
 size_t column_index(std::string_view column) {
   const auto& cols = result_columns();
   for (size_t i = 0; i < cols.size(); ++i)
@@ -73,7 +78,21 @@ const std::string& ResultRow::get(std::string_view column) const { return cells_
 std::string build_key(std::string_view model, std::string_view variant, std::string_view theta) {
   return std::string(model) + "|" + std::string(variant) + "|" + std::string(theta);
 }
-std::string build_key(const ResultRow& r) { return build_key(r.get("model"), r.get("variant"), r.get("theta")); }
+std::string build_key(const ResultRow& r) {
+  return build_key(r.get("model"), r.get("variant"), build_target(r.get("theta"), r.get("segments_per_curve"), r.get("fit_memory_of")));
+}
+
+std::string build_target(std::string_view theta, std::string_view segments_per_curve, std::string_view fit_memory_of) {
+  if (!fit_memory_of.empty()) return "fit_memory_of=" + std::string(fit_memory_of);
+  if (!segments_per_curve.empty()) return "segments_per_curve=" + std::string(segments_per_curve);
+  return std::string(theta);
+}
+
+std::string number_text(double x) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, end);
+}
 
 std::string theta_text(float theta) {
   if (!std::isfinite(theta)) return "";
@@ -101,16 +120,22 @@ std::vector<ResultRow> read_results(const std::string& path) {
   if (!in) throw Error(path + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) throw Error(path + ": empty file, expected a results.csv header");
-  if (csv_split(line, path + ":1") != result_columns())
+  // Files from before the columns that came later lack them: their cells read empty.
+  const std::vector<std::string> header = csv_split(line, path + ":1");
+  std::vector<std::string> expected;
+  for (const std::string& c : result_columns())
+    if (std::find(header.begin(), header.end(), c) != header.end() || !kLaterColumns.count(c)) expected.push_back(c);
+  if (header != expected)
     throw Error(path + ":1: the header is not this hairbench's results columns (written by another version?)");
   std::vector<ResultRow> rows;
   for (size_t n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
+    std::vector<std::string> cells = csv_split(line, path + ":" + std::to_string(n));
+    if (cells.size() != header.size())
+      throw Error(path + ":" + std::to_string(n) + ": " + std::to_string(cells.size()) + " fields, expected " +
+                  std::to_string(header.size()));
     ResultRow r;
-    r.cells() = csv_split(line, path + ":" + std::to_string(n));
-    if (r.cells().size() != result_columns().size())
-      throw Error(path + ":" + std::to_string(n) + ": " + std::to_string(r.cells().size()) + " fields, expected " +
-                  std::to_string(result_columns().size()));
+    for (size_t i = 0; i < header.size(); ++i) r.set(header[i], std::move(cells[i]));
     rows.push_back(std::move(r));
   }
   return rows;

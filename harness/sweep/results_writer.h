@@ -30,9 +30,16 @@ class ResultRow {
   std::vector<std::string> cells_;
 };
 
-/// Identifies one build in the sweep: the rows it produced share it.
+/// Identifies one build in the sweep: the rows it produced share it. A build
+/// whose θ was found (for segments per curve, or to fit a memory budget) is
+/// known by that target, not by the θ it found.
 std::string build_key(const ResultRow& r);
 std::string build_key(std::string_view model, std::string_view variant, std::string_view theta);
+/// build_key's last part: the θ text, or the target its θ was found for.
+std::string build_target(std::string_view theta, std::string_view segments_per_curve, std::string_view fit_memory_of);
+
+/// Shortest text that reads back the same double (a segments_per_curve cell).
+std::string number_text(double x);
 
 /// Text of a θ in results: shortest form that reads back the same float; empty for B.
 std::string theta_text(float theta);
@@ -51,7 +58,9 @@ class ResultsFile {
   std::vector<ResultRow> rows_;
 };
 
-/// Reads any results.csv; an hb::Error naming the file and line on a malformed one.
+/// Reads any results.csv, also one written before segments_per_curve and
+/// fit_memory_of were columns (their cells read empty); an hb::Error naming
+/// the file and line on a malformed one.
 std::vector<ResultRow> read_results(const std::string& path);
 /// Writes rows as results.csv through path.tmp and a rename.
 void write_results(const std::string& path, const std::vector<ResultRow>& rows);

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/curve/theta_search.h"
 #include "core/error.h"
 #include "core/hair/densify.h"
 #include "core/hair/generate.h"
@@ -41,24 +42,34 @@ std::string fixed(double v, int digits) {
 }  // namespace
 
 std::string SweepJob::key(const SweepConfig& c) const {
-  return build_key(c.models[model].name, c.variants[variant].label, theta_text(theta));
+  return build_key(c.models[model].name, c.variants[variant].label,
+                   build_target(theta_text(theta), segments_per_curve > 0 ? number_text(segments_per_curve) : "",
+                                fit_memory ? c.variants[variant].fit_memory_of : ""));
 }
 
 std::string SweepJob::label(const SweepConfig& c) const {
   std::string s = c.models[model].name + " " + c.variants[variant].label;
+  if (fit_memory) s += " fit_memory_of " + c.variants[variant].fit_memory_of;
+  if (segments_per_curve > 0) s += " " + number_text(segments_per_curve) + " segments/curve";
   return std::isfinite(theta) ? s + " θ=" + theta_text(theta) : s;
 }
 
 std::vector<SweepJob> plan_sweep(const SweepConfig& c) {
+  constexpr float kFound = std::numeric_limits<float>::quiet_NaN();
   std::vector<SweepJob> jobs;
-  for (size_t m = 0; m < c.models.size(); ++m)
+  for (size_t m = 0; m < c.models.size(); ++m) {
     for (size_t v = 0; v < c.variants.size(); ++v) {
       if (!find_variant(c.variants[v].name).uses_theta) {
         jobs.push_back({m, v, kB});
         continue;
       }
       for (float t : c.models[m].thetas) jobs.push_back({m, v, t});
+      for (double x : c.models[m].segments_per_curve) jobs.push_back({m, v, kFound, x});
     }
+    // After every variant whose memory they may fit.
+    for (size_t v = 0; v < c.variants.size(); ++v)
+      if (!c.variants[v].fit_memory_of.empty()) jobs.push_back({m, v, kFound, 0, true});
+  }
   return jobs;
 }
 
@@ -96,6 +107,9 @@ struct ModelRun {
   std::vector<RaySet> sets;
   std::map<RayKind, std::vector<Hit>> reference;  ///< the reference variant's hits
   std::unique_ptr<Variant> paired;                ///< the paired_with variant, built once per model
+  std::unique_ptr<SegmentCounter> counter;        ///< Algorithm 1's count at any θ, when a θ is found
+  std::map<double, float> theta_for;              ///< segments per curve → θ
+  std::map<std::string, uint64_t> memory;         ///< mem_total of the variants not built per θ, by label
 };
 
 double mrps_of(size_t rays, double seconds) { return seconds > 0 ? double(rays) / seconds * 1e-6 : 0.0; }
@@ -217,6 +231,23 @@ class Runner {
       throw Error(c_.source + ": " + where + ": " + e.what());
     }
     progress_->note(mc.name + ": " + std::to_string(run.curves->size()) + " curves");
+    if (!mc.segments_per_curve.empty() || std::any_of(jobs.begin(), jobs.end(), [](const SweepJob& j) { return j.fit_memory; })) {
+      with_threads(build_threads_, [&] { run.counter = std::make_unique<SegmentCounter>(*run.curves); });
+      for (size_t k = 0; k < mc.segments_per_curve.size(); ++k) {
+        const double x = mc.segments_per_curve[k];
+        ThetaForCount found;
+        try {
+          found = theta_for_segments_per_curve(*run.counter, x);
+        } catch (const Error& e) {
+          throw Error(c_.source + ": " + where + ".segments_per_curve[" + std::to_string(k) + "]: " + e.what());
+        }
+        run.theta_for[x] = found.theta;
+        progress_->note(mc.name + ": " + number_text(x) + " segments per curve: θ=" + theta_text(found.theta) + ", " +
+                        std::to_string(found.segments) + " segments");
+      }
+      for (SweepJob& j : jobs)
+        if (j.segments_per_curve > 0) j.theta = run.theta_for.at(j.segments_per_curve);
+    }
     with_threads(build_threads_, [&] {
       for (RayKind kind : {RayKind::coherent, RayKind::incoherent})
         if (kind == RayKind::coherent ? bool(c_.coherent) : bool(c_.incoherent))
@@ -237,6 +268,7 @@ class Runner {
       std::rotate(jobs.begin(), it, it + 1);
     } else {
       progress_->note(mc.name + ": building the reference " + ref.label(c_) + " for its hits");
+      if (ref.segments_per_curve > 0) ref.theta = run.theta_for.at(ref.segments_per_curve);
       std::unique_ptr<Variant> v = build(ref, run).variant;
       with_threads(build_threads_, [&] {
         for (const RaySet& s : run.sets) {
@@ -251,7 +283,8 @@ class Runner {
       progress_->note(mc.name + ": building " + p.label(c_) + " to time beside every variant (paired_with)");
       run.paired = build(p, run).variant;
     }
-    for (const SweepJob& j : jobs) {
+    for (SweepJob& j : jobs) {
+      if (j.fit_memory) j.theta = fit_memory_theta(j, run);
       progress_->start(j.label(c_));
       std::vector<ResultRow> rows = run_job(j, run);
       results_.append(rows);
@@ -259,12 +292,69 @@ class Runner {
     }
   }
 
-  /// The job of the variant labelled `label` on model m (its first θ, if it has any).
+  /// The job of the variant labelled `label` on model m (its first θ, or
+  /// first segments per curve, if it has any).
   SweepJob job_of(size_t m, const std::string& label) const {
-    for (size_t v = 0; v < c_.variants.size(); ++v)
-      if (c_.variants[v].label == label)
-        return {m, v, find_variant(c_.variants[v].name).uses_theta ? c_.models[m].thetas.front() : kB};
+    for (const SweepJob& j : plan_sweep(c_))
+      if (j.model == m && c_.variants[j.variant].label == label && !j.fit_memory) return j;
     throw std::logic_error("variant '" + label + "' not in config");
+  }
+
+  /// mem_total in bytes that a fit_memory_of build must not exceed: a number
+  /// of MB, or the named variant's memory on this model, from its build in
+  /// this run, from results.csv (--resume), else from a build for it alone.
+  double memory_budget(const SweepJob& j, ModelRun& run) {
+    const VariantConfig& vc = c_.variants[j.variant];
+    if (vc.fit_memory_mb) return *vc.fit_memory_mb * 1e6;
+    if (!run.memory.count(vc.fit_memory_of))
+      for (const ResultRow& r : results_.rows())
+        if (r.get("model") == c_.models[j.model].name && r.get("variant") == vc.fit_memory_of)
+          run.memory[vc.fit_memory_of] = std::stoull(r.get("mem_total"));
+    if (!run.memory.count(vc.fit_memory_of)) {
+      SweepJob budget = job_of(j.model, vc.fit_memory_of);
+      progress_->note(c_.models[j.model].name + ": building " + budget.label(c_) + " for its memory (fit_memory_of)");
+      run.memory[vc.fit_memory_of] = build(budget, run).variant->report().memory.total();
+    }
+    return double(run.memory.at(vc.fit_memory_of));
+  }
+
+  /// The finest θ whose build's mem_total fits the budget: bisection over θ
+  /// (geometric, θ spans decades) between the coarsest θ (B) and the finest
+  /// count, with real builds; a θ giving a count already built reuses its
+  /// memory, as equal counts are equal segment sets. Stops within 1 % of the
+  /// budget or when the θ step is below 1e-3 of θ. Memory is assumed to grow
+  /// as θ shrinks; where it does not, the θ found fits but a finer one may too.
+  float fit_memory_theta(const SweepJob& j, ModelRun& run) {
+    const VariantConfig& vc = c_.variants[j.variant];
+    const std::string what = c_.models[j.model].name + " " + vc.label + " fit_memory_of " + vc.fit_memory_of;
+    const double budget = memory_budget(j, run);
+    const SegmentCounter& counter = *run.counter;
+    std::map<size_t, uint64_t> by_count;
+    auto memory = [&](float theta) {
+      const size_t n = counter.count(theta);
+      if (auto it = by_count.find(n); it != by_count.end()) return it->second;
+      const uint64_t bytes = build({j.model, j.variant, theta}, run).variant->report().memory.total();
+      progress_->note(what + " (" + fixed(budget * 1e-6, 2) + " MB): θ=" + theta_text(theta) + ", " + std::to_string(n) +
+                      " segments: " + fixed(double(bytes) * 1e-6, 2) + " MB, " + (double(bytes) <= budget ? "fits" : "over"));
+      return by_count[n] = bytes;
+    };
+    const size_t curves = counter.curves(), finest = counter.finest_count();
+    float hi = counter.finest_theta_with_at_most(curves);  // the smallest θ giving B
+    if (double(memory(hi)) > budget)
+      throw Error(c_.source + ": variants[" + std::to_string(j.variant) + "] (" + vc.label + ") on " + c_.models[j.model].name +
+                  ": no θ fits fit_memory_of " + vc.fit_memory_of + " (" + fixed(budget * 1e-6, 2) + " MB): the coarsest θ=" +
+                  theta_text(hi) + " (one segment per curve) takes " + fixed(double(memory(hi)) * 1e-6, 2) + " MB");
+    if (finest == curves) return hi;
+    float lo = counter.finest_theta_with_at_most(finest - 1) / 2;  // gives the finest count
+    if (double(memory(lo)) <= budget) return lo;
+    while (double(memory(hi)) < 0.99 * budget && hi - lo >= 1e-3f * hi) {  // memory(lo) > budget ≥ memory(hi)
+      const float mid = std::sqrt(lo) * std::sqrt(hi);
+      const size_t n = counter.count(mid);
+      if (n == counter.count(hi)) hi = mid;
+      else if (n == counter.count(lo)) lo = mid;
+      else (double(memory(mid)) <= budget ? hi : lo) = mid;
+    }
+    return counter.finest_theta_with_at_most(counter.count(hi));  // the same segments, the smallest θ
   }
   SweepJob reference_job(size_t m) const { return job_of(m, c_.reference); }
 
@@ -312,12 +402,15 @@ class Runner {
     base.set("variant", vc.label);
     base.set("base_variant", vc.name);
     base.set("theta", theta_text(j.theta));
+    if (j.segments_per_curve > 0) base.set("segments_per_curve", number_text(j.segments_per_curve));
+    if (j.fit_memory) base.set("fit_memory_of", vc.fit_memory_of);
     base.set("build_s", b.build_seconds);
     base.set("prim_gen_s", b.prim_gen_seconds);
     base.set("compress_s", b.compress_seconds);
     base.set("build_threads", uint64_t(build_threads_));
     if (built.peak_bytes) base.set("build_peak_mem", built.peak_bytes);
     const MemoryBytes& mem = b.memory;
+    if (!find_variant(vc.name).uses_theta) run.memory[vc.label] = mem.total();
     base.set("mem_aabb", mem.aabb);
     base.set("mem_quant", mem.quant);
     base.set("mem_obb", mem.obb);
@@ -382,7 +475,7 @@ class Runner {
       }
       if (c_.heatmaps && s.kind == RayKind::coherent && has_counters(*v)) {
         fs::path file = fs::path(o_.out_dir) / "heatmaps" /
-                        (mc.name + "-" + vc.label + (std::isfinite(j.theta) ? "-" + theta_text(j.theta) : "") + ".png");
+                        (mc.name + "-" + vc.label + (std::isfinite(j.theta) ? "-" + theta_text(j.theta) : "") + (j.fit_memory ? "-fit" : "") + ".png");
         with_threads(build_threads_, [&] { render_heatmap(*v, *run.curves, ray_config(c_, RayKind::coherent), 0, file.string()); });
       }
     }
@@ -435,7 +528,10 @@ std::string summary_table(const std::vector<ResultRow>& rows) {
   std::map<std::string, size_t> index;
   for (const ResultRow& r : rows) {
     auto [it, fresh] = index.emplace(build_key(r), builds.size());
-    if (fresh) builds.push_back({r.get("model"), r.get("variant"), r.get("theta"), r.get("segments"), std::stod(r.get("mem_total"))});
+    std::string theta = r.get("theta");
+    if (!r.get("segments_per_curve").empty()) theta += " (" + r.get("segments_per_curve") + "/curve)";
+    if (!r.get("fit_memory_of").empty()) theta += " (fits " + r.get("fit_memory_of") + ")";
+    if (fresh) builds.push_back({r.get("model"), r.get("variant"), theta, r.get("segments"), std::stod(r.get("mem_total"))});
     Build& b = builds[it->second];
     if (unsigned(std::stoul(r.get("threads"))) == max_threads) b.mrps[r.get("ray_kind")].push_back(std::stod(r.get("mrps")));
     b.agree[r.get("ray_kind")] = std::stod(r.get("agree_rate"));

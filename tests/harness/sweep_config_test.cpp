@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.h"
 #include "harness/sweep/config.h"
+#include "harness/sweep/results_writer.h"
 #include "harness/sweep/runner.h"
 
 namespace hb {
@@ -104,6 +106,25 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
       {[](json& j) { j["reference"] = "woop-b"; }, "reference: 'woop-b' is not the label"},
       {[](json& j) { j["paired_with"] = "woop-b"; }, "paired_with: 'woop-b' is not the label"},
       {[](json& j) { j["paired_with"] = "quant-bt"; }, "paired_with: 'quant-bt' is built per θ"},
+      {[](json& j) { j["models"][0]["segments_per_curve"] = {2.0}; },
+       "models[0]: give one of \"thetas\" and \"segments_per_curve\", not both"},
+      {[](json& j) { j["models"][0].erase("thetas"); }, "models[0].thetas: empty, and no \"segments_per_curve\""},
+      {[](json& j) { j["models"][0].erase("thetas"); j["models"][0]["segments_per_curve"] = {2, 0.5}; },
+       "models[0].segments_per_curve[1]: must be ≥ 1"},
+      {[](json& j) { j["models"][0].erase("thetas"); j["models"][0]["segments_per_curve"] = {2, 2.0}; },
+       "models[0].segments_per_curve[1]: 2.0 is listed twice"},
+      {[](json& j) { j["models"][0].erase("thetas"); j["models"][0]["segments_per_curve"] = "2"; },
+       "models[0].segments_per_curve: expected a list of numbers"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree-x"}}; },
+       "variants[1].fit_memory_of: 'embree-x' is not the label of a variant in this config"},
+      {[](json& j) { j["variants"][0] = {{"name", "aabb-b"}, {"fit_memory_of", "embree"}}; },
+       "variants[0].fit_memory_of: aabb-b is not built per θ"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "quant-bt"}}; },
+       "variants[1].fit_memory_of: 'quant-bt' is built per θ"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", -3}}; },
+       "variants[1].fit_memory_of: a budget in MB must be > 0"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", true}}; },
+       "variants[1].fit_memory_of: expected string or number"},
   };
   for (const Case& c : cases) {
     json j = minimal();
@@ -140,6 +161,55 @@ TEST(SweepConfig, ShippedConfigsParse) {
     EXPECT_NO_THROW(read_sweep_config(path)) << path;
   }
   EXPECT_NO_THROW(read_sweep_config(std::string(HB_SOURCE_DIR) + "/configs/quick.json"));
+}
+
+TEST(SweepConfig, NewKeysLeftOutLeaveAsRunAsBefore) {
+  // meta.json's config of a sweep without them is what --resume compares.
+  SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
+  EXPECT_FALSE(c.as_run["models"][0].contains("segments_per_curve"));
+  EXPECT_FALSE(c.as_run["variants"][1].contains("fit_memory_of"));
+  json j = minimal();
+  j["models"][0].erase("thetas");
+  j["models"][0]["segments_per_curve"] = {1.5, 3};
+  j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree"}};
+  j["variants"].push_back({{"name", "quant-bt"}, {"label", "quant-45"}, {"fit_memory_of", 45.0}});
+  c = parse_sweep_config(j, "/cfg/test.json");
+  EXPECT_EQ(c.models[0].segments_per_curve, (std::vector<double>{1.5, 3}));
+  EXPECT_EQ(c.variants[1].fit_memory_of, "embree");
+  EXPECT_EQ(c.variants[3].fit_memory_of, "45.0MB");
+  EXPECT_EQ(c.variants[3].fit_memory_mb, 45.0);
+  EXPECT_EQ(parse_sweep_config(c.as_run, "/cfg/test.json").as_run, c.as_run);
+}
+
+TEST(SweepPlan, CommittedResultsAreTheirConfigsPlan) {
+  // Written before segments_per_curve and fit_memory_of were columns: they
+  // still read, and their builds keep the keys of today's plan (--resume, merge).
+  for (const char* name : {"bench/round-1", "bench/round-2", "bench/round-3"}) {
+    const std::string dir = std::string(HB_SOURCE_DIR) + "/results/" + name;
+    ASSERT_TRUE(std::filesystem::exists(dir + "/results.csv")) << dir;
+    std::ifstream in(dir + "/meta.json");
+    const json as_run = json::parse(in)["config"];
+    SweepConfig c = parse_sweep_config(as_run, dir + "/config.json", ModelFiles::unchecked);
+    EXPECT_EQ(c.as_run, as_run) << name << ": --resume would refuse its folder";
+    std::set<std::string> planned, found;
+    for (const SweepJob& j : plan_sweep(c)) planned.insert(j.key(c));
+    for (const ResultRow& r : read_results(dir + "/results.csv")) found.insert(build_key(r));
+    EXPECT_EQ(found, planned) << name;
+  }
+}
+
+TEST(SweepPlan, FoundThetasAreKnownByTheirTargetAndFitsComeLast) {
+  json j = minimal();
+  j["models"][0].erase("thetas");
+  j["models"][0]["segments_per_curve"] = {1.5, 3};
+  j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree"}};
+  SweepConfig c = parse_sweep_config(j, "/cfg/test.json");
+  std::vector<std::string> keys;
+  for (const SweepJob& job : plan_sweep(c)) keys.push_back(job.key(c));
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "a|aabb-b|", "a|quant-bt|segments_per_curve=1.5", "a|quant-bt|segments_per_curve=3", "a|embree|",
+                      "a|quant-bt|fit_memory_of=embree", "b|aabb-b|", "b|quant-bt|0.1", "b|embree|",
+                      "b|quant-bt|fit_memory_of=embree"}));
 }
 
 TEST(SweepPlan, BOnceThetaPerThetaAndShardsPartition) {

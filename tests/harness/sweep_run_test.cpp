@@ -14,7 +14,10 @@
 #include <set>
 #include <thread>
 
+#include "core/curve/theta_search.h"
 #include "core/error.h"
+#include "core/hair/generate.h"
+#include "core/hair/hair_model.h"
 #include "harness/sweep/config.h"
 #include "harness/sweep/merge.h"
 #include "harness/sweep/runner.h"
@@ -237,6 +240,92 @@ TEST(Sweep, ShardsMergeToTheWhole) {
   // The same build from two folders is refused.
   test::TempDir twice;
   EXPECT_THROW(merge_sweeps({s0.str(), whole.str()}, twice.str(), {.mixed_hosts = true}), Error);
+}
+
+TEST(Sweep, SegmentsPerCurveAndFitMemoryOfFindTheirTheta) {
+  test::TempDir dir;
+  json j = tiny_config(false);
+  j["models"].erase(1);
+  j["models"][0].erase("thetas");
+  j["models"][0]["segments_per_curve"] = {1.5, 3};
+  j["variants"] = {"woop-b",
+                   {{"name", "quant-bt"}, {"fit_memory_of", "woop-b"}},
+                   {{"name", "quant-bt"}, {"label", "quant-all"}, {"fit_memory_of", 1e6}}};
+  j["threads"] = {1};
+  j["repetitions"] = 1;
+  SweepConfig c = parse_sweep_config(j, dir.str() + "/tiny.json");
+  run_sweep(c, {.out_dir = dir.str()});
+  const std::vector<ResultRow> rows = rows_of(dir.path);
+  ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2);  // woop-b, 2 × (quant-bt, quant-all), 2 fits; 2 ray kinds
+  const std::vector<Curve> curves = catmull_rom_curves(generate_hair(HairStyle::curly, 40, 2));
+  const SegmentCounter counter(curves);
+  uint64_t budget = 0;
+  for (const ResultRow& r : rows)
+    if (r.get("variant") == "woop-b") budget = std::stoull(r.get("mem_total"));
+  ASSERT_GT(budget, 0u);
+  std::set<std::string> fits;
+  for (const ResultRow& r : rows) {
+    SCOPED_TRACE(build_key(r) + " " + r.get("ray_kind"));
+    const std::string target = r.get("segments_per_curve"), fit = r.get("fit_memory_of");
+    EXPECT_EQ(r.get("theta").empty(), r.get("variant") == "woop-b");
+    EXPECT_EQ(r.get("agree_exact"), "1");
+    if (!target.empty()) {
+      ThetaForCount found = theta_for_segments_per_curve(counter, std::stod(target));
+      EXPECT_EQ(r.get("theta"), theta_text(found.theta));
+      EXPECT_EQ(r.get("segments"), std::to_string(found.segments));
+      EXPECT_EQ(fit, "");
+    }
+    if (fit.empty()) continue;
+    fits.insert(r.get("variant") + " " + fit);
+    EXPECT_EQ(target, "");
+    EXPECT_EQ(std::stoull(r.get("segments")), counter.count(std::stof(r.get("theta"))));
+    if (fit == "woop-b") {
+      EXPECT_LE(std::stoull(r.get("mem_total")), budget);
+      EXPECT_GT(std::stoull(r.get("segments")), curves.size()) << "quant-bt fits woop-b's memory with some subdivision";
+    } else {
+      EXPECT_EQ(fit, "1000000.0MB");
+      EXPECT_EQ(std::stoull(r.get("segments")), counter.finest_count()) << "a budget every θ meets: the finest";
+    }
+  }
+  EXPECT_EQ(fits, (std::set<std::string>{"quant-bt woop-b", "quant-all 1000000.0MB"}));
+  // Found θ resume by their targets: nothing is left to run.
+  run_sweep(c, {.out_dir = dir.str(), .resume = true});
+  EXPECT_EQ(rows_of(dir.path).size(), rows.size());
+
+  // A budget no θ meets names the coarsest θ's memory.
+  test::TempDir small;
+  j["variants"][2]["fit_memory_of"] = 1e-6;
+  try {
+    run_sweep(parse_sweep_config(j, small.str() + "/tiny.json"), {.out_dir = small.str()});
+    ADD_FAILURE() << "a budget of 1 byte was met";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("variants[2] (quant-all) on curly-t: no θ fits fit_memory_of 1e-06MB (0.00 MB): "
+                                         "the coarsest θ="),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ResultsFile, ReadsFilesWrittenBeforeTheFoundThetaColumns) {
+  test::TempFile f(".csv");
+  ResultRow r;
+  r.set("model", std::string("m"));
+  r.set("theta", std::string("0.05"));
+  r.set("host", std::string("h"));
+  std::ofstream out(f.str());
+  std::string header, cells;
+  for (size_t i = 0; i < result_columns().size(); ++i) {
+    const std::string& c = result_columns()[i];
+    if (c == "segments_per_curve" || c == "fit_memory_of") continue;
+    header += (header.empty() ? "" : ",") + c;
+    cells += (i ? "," : "") + r.cells()[i];
+  }
+  out << header << "\n" << cells << "\n";
+  out.close();
+  std::vector<ResultRow> back = read_results(f.str());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].cells(), r.cells());
+  EXPECT_EQ(build_key(back[0]), "m||0.05");
 }
 
 TEST(ResultsFile, QuotedFieldsRoundTrip) {
