@@ -1,7 +1,8 @@
 """The performance targets of issue #7 on a run of configs/bench.json, PASS / FAIL with ratios.
 
 1. Quant(Bθ) at its best θ reaches >= 1.3x embree's MRPS on curly and fur, both ray kinds, with
-   mem_total no larger than embree's (the best θ among those that satisfy the memory bound).
+   mem_total no larger than embree's (the best θ among those that satisfy the memory bound; where
+   the sweep fitted Quant(Bθ) builds to embree's memory, fit_memory_of: embree, only those).
 2. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind.
    In 1 and 2 every row of the variant counts, whatever its label: a run may hold it at several
    leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
@@ -90,9 +91,12 @@ def _verdict(ok: bool | None) -> str:
 
 def _best_quant(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[pd.Series, float, str] | None:
     """Target 1's choice: the Quant(Bθ) row (any θ and configuration) within embree's memory with
-    the best ratio to embree, or None when no θ fits."""
+    the best ratio to embree, or None when no θ fits. Where the sweep fitted Quant(Bθ) builds to
+    embree's memory (fit_memory_of embree), only those are chosen from: equal memory as built."""
     q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
     fits = q[q["mem_total"] <= e["mem_total"]]
+    if (fits["fit_memory_of"] == EMBREE).any():
+        fits = fits[fits["fit_memory_of"] == EMBREE]
     return None if fits.empty else _best_over_embree(fits, e)
 
 
@@ -116,7 +120,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
                 continue
             q, r, against = best
             out.append((r >= QUANT_OVER_EMBREE,
-                        f"{m} {kind}: {_name(q)} θ={q['theta']:g} {q['mrps']:.2f} MRPS "
+                        f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS "
                         f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
                         f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
     return out
@@ -152,7 +156,8 @@ def _chosen(runs_t: pd.DataFrame, m: str, kind: str):
 
 
 def _theta(row: pd.Series) -> str:
-    return "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}"
+    fit = f" (fit_memory_of {row['fit_memory_of']})" if row.get("fit_memory_of") else ""
+    return "" if pd.isna(row["theta"]) else f" θ={row['theta']:g}{fit}"
 
 
 def per_ray(runs_t: pd.DataFrame, models: list[str]) -> list[str]:
@@ -302,7 +307,7 @@ def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[
     if len(threads) < 2 or threads[0] != 1:
         return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
     most = threads[-1]
-    keys = ["model", "variant", "theta", "ray_kind"]
+    keys = ["model", "variant", "theta", "fit_memory_of", "ray_kind"]
     by_pass = None
     if reps is not None and "rep" in reps.columns:
         rounds = ["round"] if "round" in reps.columns and reps["round"].nunique() > 1 else []

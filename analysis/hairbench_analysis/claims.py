@@ -16,7 +16,7 @@ import pandas as pd
 
 from . import build_time, table1
 from .results import (AABB_B, AABB_BT, BT_TRIO, MB, QUANT_BT, RAY_KINDS, WOOP_B, WOOP_BT, Missing,
-                      Results, ResultsError, at_threads, builds, describe_run, per_theta, rows)
+                      Results, ResultsError, at_threads, builds, describe_run, per_theta, rows, without_fits)
 
 PASS, FAIL, CANNOT = "PASS", "FAIL", "CANNOT JUDGE"
 
@@ -75,7 +75,8 @@ class Run:
 
     def equal_memory(self, model: str) -> dict[str, dict]:
         """Table 1's equal-memory columns per variant, at its default budget."""
-        return self._once(("memory", model), lambda: table1.equal_memory(self._bt(model), model))
+        return self._once(("memory", model),
+                          lambda: table1.equal_memory(self._bt(model), model, None, table1.fits(self.runs, model)))
 
     def equal_performance(self, model: str) -> dict[str, dict]:
         """Table 1's equal-performance columns per variant, at its default target."""
@@ -167,7 +168,8 @@ def c5_quant_fastest_equal_memory(run: Run) -> list[Verdict]:
             others = {v: t[v][col] for v in BT_TRIO if v != QUANT_BT}
             q = t[QUANT_BT][col]
             out.append((None if np.isnan(q) else bool(q >= max(others.values())),
-                        f"{kind} at {t[QUANT_BT]['budget_mb']:.4g} MB: {QUANT_BT} {q:.2f}, " +
+                        f"{kind} at {t[QUANT_BT]['budget_mb']:.4g} MB ({t[QUANT_BT]['equal_memory']}): "
+                        f"{QUANT_BT} {q:.2f}, " +
                         ", ".join(f"{v} {x:.2f}" for v, x in others.items()) + " MRPS"))
         return out
     return by_style(run, ("curly", "fur"), checks)
@@ -203,7 +205,7 @@ def c7_build_linear(run: Run) -> list[Verdict]:
 
 def c8_inner_obbs(run: Run) -> list[Verdict]:
     def checks(model):
-        b = builds(run.runs)
+        b = builds(without_fits(run.runs))
         q, w = (rows(b, model, v).set_index("theta")["mem_obb"] for v in (QUANT_BT, WOOP_BT))
         common = w.index.intersection(q.index)
         common = common[w[common] > 0]

@@ -11,7 +11,8 @@ from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load_rounds, 
 COMMANDS = {
     "all": "everything below (and fig1 if RESULTS_DIR/renders/*.png exist) into --out DIR",
     "fig4": "memory by category over θ per model (fig4_<model>.pdf/png), the paper's Figure 4",
-    "fig5": "MRPS over θ per ray kind (fig5.pdf/png), the paper's Figure 5",
+    "fig5": "MRPS over θ per ray kind (fig5.pdf/png), the paper's Figure 5; --x segments-per-curve: over "
+            "segments per curve (fig5_segments_per_curve.pdf/png); all draws both",
     "fig6": "nodes visited by type over θ (fig6.pdf/png), the paper's Figure 6",
     "table1": "equal memory / equal performance (table1.csv, .md, .tex), the paper's Table 1",
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
@@ -25,7 +26,8 @@ def parser() -> argparse.ArgumentParser:
                                 description="Figures, Table 1 and the paper's claims from a hairbench sweep "
                                             "(RESULTS_DIR/results.csv and meta.json).")
     # Options a command lacks read as their defaults.
-    p.set_defaults(threads=None, variant=QUANT_BT, model=None, budget_mb=None, target_mrps=None, models=None)
+    p.set_defaults(threads=None, variant=QUANT_BT, model=None, budget_mb=None, target_mrps=None, models=None,
+                   x="theta")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help in COMMANDS.items():
         s = sub.add_parser(name, help=help, description=help)
@@ -44,6 +46,9 @@ def parser() -> argparse.ArgumentParser:
         if name in ("all", "fig5", "table1", "claims"):
             s.add_argument("--threads", type=int,
                            help="MRPS measured with this many threads (default: the most in the run)")
+        if name == "fig5":
+            s.add_argument("--x", choices=tuple(fig5.X_AXES), default="theta",
+                           help="the x axis: θ (the paper's) or segments per curve (segments / curves)")
         if name in ("all", "fig6"):
             s.add_argument("--variant", default=QUANT_BT, help=f"fig6's variant (default {QUANT_BT})")
             s.add_argument("--model", help="fig6's model (default: the first of style curly, else the first)")
@@ -62,7 +67,8 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
     """The commands as calls with their options; `all` runs them in this order."""
     return {
         "fig4": lambda: fig4.run(res, out),
-        "fig5": lambda: fig5.run(res, out, args.threads),
+        "fig5": lambda: (fig5.run(res, out, args.threads, args.x) if args.command != "all" else
+                         [p for x in fig5.X_AXES for p in fig5.run(res, out, args.threads, x)]),
         "fig6": lambda: fig6.run(res, out, args.variant, args.model),
         "table1": lambda: table1.run(res, table_csv, args.budget_mb, args.target_mrps, args.threads,
                                      args.models),

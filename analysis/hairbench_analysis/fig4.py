@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from . import style
-from .results import AABB_B, BT_TRIO, MB, WOOP_B, Missing, Results, builds, present, rows, skipped
+from .results import AABB_B, BT_TRIO, MB, WOOP_B, Missing, Results, builds, present, rows, skipped, without_fits
 
 
 def parts(b: pd.DataFrame) -> dict[str, np.ndarray]:
@@ -22,7 +22,7 @@ def parts(b: pd.DataFrame) -> dict[str, np.ndarray]:
 
 
 def draw(res: Results, model: str):
-    b = builds(res.runs)
+    b = builds(without_fits(res.runs))
     panels = present(b, model, BT_TRIO)
     if not panels:
         raise Missing(f"no rows of {', '.join(BT_TRIO)} on model {model}")

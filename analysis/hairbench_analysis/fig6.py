@@ -11,7 +11,8 @@ from pathlib import Path
 import pandas as pd
 
 from . import style
-from .results import AABB_B, QUANT_BT, WOOP_B, Missing, Results, at_threads, present, ray_kinds, rows
+from .results import (AABB_B, QUANT_BT, WOOP_B, Missing, Results, at_threads, present, ray_kinds, rows,
+                      without_fits)
 
 VISITS = {"AABB": "visits_aabb", "quantized": "visits_quant", "OBB": "visits_obb", "leaves": "visits_leaf"}
 
@@ -24,6 +25,7 @@ def default_model(res: Results) -> str:
 def draw(res: Results, variant: str = QUANT_BT, model: str | None = None):
     model = model or default_model(res)
     runs, _ = at_threads(res.runs)
+    runs = without_fits(runs)
     sweep = rows(runs, model, variant)
     counters = list(VISITS.values())
     if sweep[counters].isna().all().all():

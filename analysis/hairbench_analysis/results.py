@@ -29,23 +29,27 @@ RAY_KINDS = ("coherent", "incoherent")
 
 # The whole schema, in the order the C++ sweep writes it.
 COLUMNS = (
-    "model", "style", "curves", "segments", "variant", "base_variant", "theta", "ray_kind", "rays",
+    "model", "style", "curves", "segments", "variant", "base_variant", "theta", "segments_per_curve",
+    "fit_memory_of", "ray_kind", "rays",
     "threads", "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
     "build_peak_mem", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
     "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth", "visits_aabb", "visits_quant",
     "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests", "hits", "hit_rate", "agree_rate",
     "agree_exact", "bvh_hash", "levels", "leaf_size", "seed", "options", "host",
 )
-TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "ray_kind", "paired_variant", "bvh_hash", "options",
-                "host")
+TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "fit_memory_of", "ray_kind", "paired_variant", "bvh_hash",
+                "options", "host")
+# Columns newer than some kept results.csv files: absent, they read as empty.
+LATER_COLUMNS = ("segments_per_curve", "fit_memory_of")
 # What the analysis reads; other columns may be absent.
 REQUIRED = (
     "model", "style", "segments", "variant", "theta", "ray_kind", "threads", "rep", "mrps",
     "build_s", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_total",
     "visits_aabb", "visits_quant", "visits_obb", "visits_leaf",
 )
-RUN_KEYS = ["model", "variant", "theta", "ray_kind", "threads"]
-BUILD_KEYS = ["model", "variant", "theta"]
+# A build is known by its θ, or by the target its θ was found for (as the C++ build_key).
+BUILD_KEYS = ["model", "variant", "theta", "segments_per_curve", "fit_memory_of"]
+RUN_KEYS = BUILD_KEYS + ["ray_kind", "threads"]
 
 
 class ResultsError(ValueError):
@@ -87,6 +91,9 @@ def load(results_dir: str | Path) -> Results:
     # Only an empty cell is "not applicable": a model called "NA" stays a name.
     reps = pd.read_csv(csv, keep_default_na=False, na_values=[""],
                        dtype={c: str for c in TEXT_COLUMNS})
+    for c in LATER_COLUMNS:
+        if c not in reps.columns:
+            reps[c] = "" if c in TEXT_COLUMNS else float("nan")
     missing = [c for c in REQUIRED if c not in reps.columns]
     if missing:
         raise ResultsError(f"{csv}: missing column(s) {', '.join(missing)}")
@@ -219,14 +226,36 @@ def per_theta(runs_t: pd.DataFrame, model: str, variant: str) -> pd.DataFrame:
     """One row per θ, largest θ first: theta, mem_mb and the MRPS of each ray kind as a column.
 
     `runs_t` holds one thread count (see at_threads). A variant over B gives one row, θ = NaN.
+    Builds fitted to a memory budget are left out (see fitted); a θ reached twice (two segments per
+    curve targets that give one count) counts once.
     """
-    sel = rows(runs_t, model, variant)
+    sel = without_fits(rows(runs_t, model, variant)).drop_duplicates(["theta", "ray_kind"])
     b = builds(sel)
     table = pd.DataFrame({"theta": b["theta"], "mem_mb": b["mem_total"] / MB})
+    if "curves" in b:
+        table["per_curve"] = b["segments"] / b["curves"]  # segments per curve, unit-free
     for kind in dict.fromkeys(sel["ray_kind"]):
         mrps = sel.loc[sel["ray_kind"] == kind, ["theta", "mrps"]].rename(columns={"mrps": kind})
         table = table.merge(mrps, on="theta", how="left")  # merge matches NaN θ with NaN θ
     return table.sort_values("theta", ascending=False, ignore_index=True)
+
+
+def without_fits(df: pd.DataFrame) -> pd.DataFrame:
+    """The rows of the θ sweep: builds fitted to a memory budget (fit_memory_of) left out, so that
+    figures over θ show each θ once."""
+    return df[df["fit_memory_of"] == ""]
+
+
+def fitted(runs_t: pd.DataFrame, model: str, variant: str) -> pd.DataFrame:
+    """The variant's builds fitted to a memory budget (fit_memory_of), one row per budget: budget
+    (the column's text), theta, mem_mb and the MRPS of each ray kind as a column; empty if none."""
+    sel = runs_t[(runs_t["model"] == model) & (runs_t["variant"] == variant) & (runs_t["fit_memory_of"] != "")]
+    table = builds(sel)[["fit_memory_of", "theta", "mem_total"]].rename(columns={"fit_memory_of": "budget"})
+    table["mem_mb"] = table.pop("mem_total") / MB
+    for kind in dict.fromkeys(sel["ray_kind"]):
+        mrps = sel.loc[sel["ray_kind"] == kind, ["fit_memory_of", "mrps"]]
+        table = table.merge(mrps.rename(columns={"fit_memory_of": "budget", "mrps": kind}), on="budget", how="left")
+    return table
 
 
 def skipped(what: str, why: str) -> None:

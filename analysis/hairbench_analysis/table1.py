@@ -6,6 +6,10 @@ between the two swept θ that bracket the budget (target): scanning from the lar
 first θ whose value equals it (used alone) or pair of consecutive θ that strictly encloses it.
 Memory and MRPS need not be monotonic in θ; with that rule the answer is the one reached with
 the coarsest subdivision. Never extrapolated: a value outside a variant's range is an error.
+When the sweep built all three at the finest θ within one memory budget (a variant entry's
+fit_memory_of, e.g. embree's memory) and no budget is asked for, equal memory is read from
+those builds instead, not interpolated; the `equal_memory` column says which (e.g.
+"fit_memory_of embree" or "interpolated").
 
 Output: table1.csv (columns below; theta_lo/theta_hi are the equal-memory bracket,
 perf_theta_lo/perf_theta_hi the equal-performance one, lo = the smaller θ), and .md and .tex
@@ -19,10 +23,11 @@ import numpy as np
 import pandas as pd
 
 from . import style
-from .results import BT_TRIO, EMBREE, Missing, Results, ResultsError, at_threads, per_theta, skipped
+from .results import BT_TRIO, EMBREE, Missing, Results, ResultsError, at_threads, fitted, per_theta, skipped
 
 COLUMNS = ["model", "variant", "budget_mb", "coh_mrps", "incoh_mrps", "target_mrps", "mem_mb",
-           "theta_lo", "theta_hi", "perf_theta_lo", "perf_theta_hi"]
+           "theta_lo", "theta_hi", "perf_theta_lo", "perf_theta_hi", "equal_memory"]
+INTERPOLATED = "interpolated"
 
 
 def interpolate(sweep: pd.DataFrame, by: str, value: float, at: list[str], what: str):
@@ -66,15 +71,46 @@ def sweeps(runs_t: pd.DataFrame, model: str) -> dict[str, pd.DataFrame]:
     return out
 
 
-def equal_memory(sweeps: dict[str, pd.DataFrame], model: str, budget_mb: float | None = None) -> dict:
-    """Per variant: budget_mb, coh_mrps, incoh_mrps, theta_lo, theta_hi."""
+def _budget_mb(runs_t: pd.DataFrame, model: str, budget: str) -> float:
+    if budget.endswith("MB"):
+        try:
+            return float(budget[:-2])
+        except ValueError:
+            pass  # a label that ends in MB
+    return per_theta(runs_t, model, budget)["mem_mb"].iloc[0]
+
+
+def fits(runs_t: pd.DataFrame, model: str) -> dict | None:
+    """Equal memory from builds fitted to one budget (fit_memory_of) that all three variants have,
+    as equal_memory gives it, or None. The budget in MB is the named variant's memory on the
+    model, or the number the budget gives ("45.0MB")."""
+    tables = {v: fitted(runs_t, model, v) for v in BT_TRIO}
+    common = [b for b in tables[BT_TRIO[0]]["budget"] if all(b in set(t["budget"]) for t in tables.values())]
+    if not common:
+        return None
+    budget = common[0]
+    budget_mb = _budget_mb(runs_t, model, budget)
+    out = {}
+    for v, t in tables.items():
+        r = t[t["budget"] == budget].iloc[0]
+        out[v] = {"budget_mb": budget_mb, "coh_mrps": r.get("coherent", np.nan), "incoh_mrps": r.get("incoherent", np.nan),
+                  "theta_lo": r["theta"], "theta_hi": r["theta"], "equal_memory": f"fit_memory_of {budget}"}
+    return out
+
+
+def equal_memory(sweeps: dict[str, pd.DataFrame], model: str, budget_mb: float | None = None,
+                 fitted_builds: dict | None = None) -> dict:
+    """Per variant: budget_mb, coh_mrps, incoh_mrps, theta_lo, theta_hi, equal_memory; from
+    fitted_builds (fits()) when given and no budget is asked for."""
+    if fitted_builds and budget_mb is None:
+        return fitted_builds
     try:
         budget = common_value(sweeps, "mem_mb", "memory [MB]") if budget_mb is None else budget_mb
         out = {}
         for v, s in sweeps.items():
             lo, hi, mrps = interpolate(s, "mem_mb", budget, ["coherent", "incoherent"], f"{v}'s memory [MB]")
             out[v] = {"budget_mb": budget, "coh_mrps": mrps["coherent"], "incoh_mrps": mrps["incoherent"],
-                      "theta_lo": lo, "theta_hi": hi}
+                      "theta_lo": lo, "theta_hi": hi, "equal_memory": INTERPOLATED}
         return out
     except ResultsError as e:
         raise ResultsError(f"table1, model {model}, equal memory: {e}") from e
@@ -109,7 +145,7 @@ def model_rows(runs_t: pd.DataFrame, model: str, budget_mb: float | None = None,
             skipped(f"table1 {model}", str(e))
             return {v: {} for v in BT_TRIO}
 
-    memory = part(lambda: equal_memory(s, model, budget_mb), budget_mb is not None)
+    memory = part(lambda: equal_memory(s, model, budget_mb, fits(runs_t, model)), budget_mb is not None)
     performance = part(lambda: equal_performance(s, model, target_mrps), target_mrps is not None)
     if not any(memory.values()) and not any(performance.values()):
         raise Missing(f"neither an equal-memory budget nor an equal-performance target exists for {model}")
@@ -152,17 +188,23 @@ def _thetas(lo: float, hi: float) -> str:
 HEADER = ["model", "variant", "budget [MB]", "coh./incoh. [MRPS]", "θ", "target [MRPS]", "memory [MB]", "θ"]
 
 
+def _fit_mark(r: pd.Series) -> str:
+    how = r.get("equal_memory")
+    return f" ({how})" if isinstance(how, str) and how.startswith("fit_memory_of") else ""
+
+
 def _cells(r: pd.Series, name: str) -> list[str]:
     mb, mrps = ".4g", ".2f"  # MB to 4 digits at any model size
     return [r["model"], name, _fmt(r["budget_mb"], mb), f"{_fmt(r['coh_mrps'], mrps)} / {_fmt(r['incoh_mrps'], mrps)}",
-            _thetas(r["theta_lo"], r["theta_hi"]), _fmt(r["target_mrps"], mrps), _fmt(r["mem_mb"], mb),
+            _thetas(r["theta_lo"], r["theta_hi"]) + _fit_mark(r), _fmt(r["target_mrps"], mrps), _fmt(r["mem_mb"], mb),
             _thetas(r["perf_theta_lo"], r["perf_theta_hi"])]
 
 
 def markdown(table: pd.DataFrame, threads: int) -> str:
     lines = [f"Table 1: equal memory (MRPS at the budget) | equal performance (memory at the coherent "
              f"target). MRPS at {threads} threads, medians over repetitions; MB = 10^6 bytes; θ: the "
-             "swept θ interpolated between.", "",
+             "swept θ interpolated between, or, marked (fit_memory_of …), the θ the sweep fitted to "
+             "that budget with real builds, read without interpolation.", "",
              "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
     lines += ["| " + " | ".join(_cells(r, style.label(r["variant"]))) + " |" for _, r in table.iterrows()]
     return "\n".join(lines) + "\n"

@@ -16,7 +16,7 @@ def test_all_writes_every_expected_file(tmp_path, capsys):
     for name in ("wavy", "curly", "fur"):
         style.plt.imsave(d / "renders" / f"{name}.png", np.random.default_rng(1).random((8, 8)))
     assert main(["all", str(d)]) == 0
-    stems = [f"fig4_{m}" for m in synthetic.MODELS] + ["fig1", "fig5", "fig6", "build_time"]
+    stems = [f"fig4_{m}" for m in synthetic.MODELS] + ["fig1", "fig5", "fig5_segments_per_curve", "fig6", "build_time"]
     expected = {f"{s}.{ext}" for s in stems for ext in ("pdf", "png")} | \
         {"table1.csv", "table1.md", "table1.tex", "build_time.csv", "claims.md"}
     assert {p.name for p in (d / "figures").iterdir()} == expected
