@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,15 @@
 #include <unistd.h>
 #endif
 
+#ifndef HB_SHARED_DIR
+#define HB_SHARED_DIR "/work/shared"
+#endif
+
 namespace hb::test {
+
+/// The shared real models the tests read (../shared/data; see its README).
+inline const std::string kBear = HB_SHARED_DIR "/data/tressfx-bear/bear.tfx";
+inline const std::string kRatboy = HB_SHARED_DIR "/data/tressfx-ratboy/Ratboy_mohawk.tfx";
 
 /// A unique path under the temp directory, removed when the test ends.
 struct TempFile {
@@ -53,6 +62,12 @@ struct TempDir : TempFile {
 inline std::vector<unsigned char> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 inline void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -1,58 +1,17 @@
 #include "core/hair/hair_file.h"
 
-#include <bit>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <vector>
 
 #include "core/error.h"
+#include "core/hair/file_io.h"
 
 namespace hb {
-namespace {
-
-// Bytes are assembled explicitly, so the reader does not depend on the host's
-// byte order. (tfx_file.cpp has the same four helpers; they are too small to
-// deserve a header of their own yet.)
-uint32_t load_u32(const unsigned char* p) {
-  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
-uint16_t load_u16(const unsigned char* p) { return uint16_t(p[0] | p[1] << 8); }
-float load_f32(const unsigned char* p) { return std::bit_cast<float>(load_u32(p)); }
-
-void put_u32(std::vector<unsigned char>& out, uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (8 * i)));
-}
-void put_u16(std::vector<unsigned char>& out, uint16_t v) {
-  out.push_back(uint8_t(v));
-  out.push_back(uint8_t(v >> 8));
-}
-void put_f32(std::vector<unsigned char>& out, float v) { put_u32(out, std::bit_cast<uint32_t>(v)); }
-
-/// The whole file. Its length, not a header word, bounds every later allocation.
-std::vector<unsigned char> read_all(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a .hair file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(path + ": cannot open .hair file for reading");
-  const std::streamoff length = in.tellg();
-  if (length < 0) throw Error(path + ": cannot determine the file length");
-  std::vector<unsigned char> bytes(static_cast<size_t>(length));
-  in.seekg(0);
-  in.read(reinterpret_cast<char*>(bytes.data()), length);
-  if (in.gcount() != length) throw Error(path + ": read error");
-  return bytes;
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw Error(path + ": " + what);
-}
-
-}  // namespace
 
 HairModel read_hair(const std::string& path) {
-  const std::vector<unsigned char> bytes = read_all(path);
+  const std::vector<unsigned char> bytes = read_file_bytes(path, ".hair file");
   const uint64_t size = bytes.size();
   const unsigned char* data = bytes.data();
 

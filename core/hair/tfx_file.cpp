@@ -1,79 +1,59 @@
 #include "core/hair/tfx_file.h"
 
-#include <bit>
-#include <cmath>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include "core/error.h"
+#include "core/hair/file_io.h"
 
 namespace hb {
 namespace {
 
-// Explicit little-endian loads (hair_file.cpp has the same helpers).
-uint32_t load_u32(const unsigned char* p) {
-  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
-float load_f32(const unsigned char* p) { return std::bit_cast<float>(load_u32(p)); }
+/// Where one .tfx version keeps what the reader needs.
+struct TfxLayout {
+  int version;             ///< the major version this layout belongs to
+  size_t header_bytes;     ///< 160 (v4) or 296 (v3)
+  size_t offset_field;     ///< byte offset of the positions' offset word
+  const char* offset_name; ///< that word's name in AMD's header struct
+  unsigned stride;         ///< bytes per vertex: float4 (v4) or float3 (v3)
+};
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw Error(path + ": " + what);
-}
+constexpr TfxLayout kTfx4{4, kTfxHeaderBytes, 12, "offsetVertexPosition", 16};
+constexpr TfxLayout kTfx3{3, kTfx3HeaderBytes, 144, "verticesOffset", 12};
 
-}  // namespace
-
-HairModel read_tfx(const std::string& path, float radius) {
-  if (!(std::isfinite(radius) && radius > 0.0f))
-    fail(path, "the radius option is " + std::to_string(radius) +
-                   "; a .tfx file carries no widths, so a positive, finite radius is required");
-
-  // Only the header is read first; the positions are read once their extent
-  // is known to lie inside the file.
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a .tfx file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) fail(path, "cannot open .tfx file for reading");
-  const std::streamoff length = in.tellg();
-  if (length < 0) fail(path, "cannot determine the file length");
-  const uint64_t size = uint64_t(length);
-  if (size < kTfxHeaderBytes)
-    fail(path, "truncated .tfx header: the file has " + std::to_string(size) +
-                   " bytes, the header needs " + std::to_string(kTfxHeaderBytes));
-  unsigned char header[kTfxHeaderBytes];
-  in.seekg(0);
-  in.read(reinterpret_cast<char*>(header), sizeof(header));
-  if (in.gcount() != std::streamsize(sizeof(header))) fail(path, "read error in the header");
-
+// Both versions keep the version at 0, the strand count at 4 and the vertices
+// per strand at 8; they differ in the header size, where the positions' offset
+// is kept, and the vertex stride.
+HairModel read_tfx_version(const std::string& path, float radius, const TfxLayout& l) {
+  require_radius(path, radius, ".tfx file");
+  const std::vector<unsigned char> bytes = read_file_bytes(path, ".tfx file");
+  const uint64_t size = bytes.size();
+  if (size < l.header_bytes)
+    fail(path, "truncated .tfx header: the file has " + std::to_string(size) + " bytes, the version " +
+                   std::to_string(l.version) + " header needs " + std::to_string(l.header_bytes));
+  const unsigned char* header = bytes.data();
   const float version = load_f32(header + 0);
   const uint32_t strands = load_u32(header + 4);
   const uint32_t per_strand = load_u32(header + 8);
-  const uint32_t offset = load_u32(header + 12);
-  // Version 3 files have another header; accept any 4.x (the exporter writes 4.0).
-  if (!(version >= 4.0f && version < 5.0f))
-    fail(path, "unsupported .tfx version " + std::to_string(version) +
-                   " at byte offset 0 (this reader knows version 4)");
+  const uint32_t offset = load_u32(header + l.offset_field);
+  // Any minor version is accepted (the exporters write x.0).
+  if (!(version >= float(l.version) && version < float(l.version + 1)))
+    fail(path, "unsupported .tfx version " + std::to_string(version) + " at byte offset 0 (this reader knows version " +
+                   std::to_string(l.version) + ")");
   if (strands > 0 && per_strand == 0)
     fail(path, "numVerticesPerStrand (byte offset 8) is 0 for " + std::to_string(strands) + " strands");
-  if (offset < kTfxHeaderBytes)
-    fail(path, "offsetVertexPosition (byte offset 12) is " + std::to_string(offset) +
-                   ", inside the 160-byte header");
+  if (offset < l.header_bytes)
+    fail(path, std::string(l.offset_name) + " (byte offset " + std::to_string(l.offset_field) + ") is " +
+                   std::to_string(offset) + ", inside the " + std::to_string(l.header_bytes) + "-byte header");
   // (2^32 − 1)² vertices × 16 bytes would overflow 64 bits: compare counts.
   const uint64_t vertices = uint64_t(strands) * per_strand;
-  if (offset > size || vertices > (size - offset) / 16)
+  if (offset > size || vertices > (size - offset) / l.stride)
     fail(path, "the positions (" + std::to_string(strands) + " strands × " + std::to_string(per_strand) +
-                   " vertices × 16 bytes from byte offset " + std::to_string(offset) +
+                   " vertices × " + std::to_string(l.stride) + " bytes from byte offset " + std::to_string(offset) +
                    ") run past the end of the file (" + std::to_string(size) + " bytes)");
-  // vertices ≤ size / 16 now, so it fits the model's 32-bit point indices for
-  // any file below 64 GiB; say so rather than wrap.
+  // vertices ≤ size / 12 now, so it fits the model's 32-bit point indices for
+  // any file below 48 GiB; say so rather than wrap.
   if (vertices > 0xffffffffull) fail(path, "more than 2^32 − 1 vertices");
-  const uint64_t bytes_needed = 16 * vertices;
-
-  std::vector<unsigned char> data(bytes_needed);
-  in.seekg(std::streamoff(offset));
-  in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes_needed));
-  if (uint64_t(in.gcount()) != bytes_needed) fail(path, "read error in the positions");
 
   HairModel m;
   m.points.resize(vertices);
@@ -82,16 +62,23 @@ HairModel read_tfx(const std::string& path, float radius) {
     m.strand_begin[k] = k * per_strand;
     for (uint32_t j = 0; j < per_strand; ++j) {
       const uint64_t v = uint64_t(k) * per_strand + j;
-      const unsigned char* p = data.data() + 16 * v;
+      const uint64_t at = offset + l.stride * v;
+      const unsigned char* p = bytes.data() + at;
       Vec3f pos{load_f32(p), load_f32(p + 4), load_f32(p + 8)};
       if (!is_finite(pos))
         fail(path, "vertex " + std::to_string(j) + " of strand " + std::to_string(k) +
-                       " has a non-finite coordinate at byte offset " + std::to_string(offset + 16 * v));
+                       " has a non-finite coordinate at byte offset " + std::to_string(at));
       m.points[v] = Vec4f(pos, radius);
     }
   }
   m.strand_begin[strands] = uint32_t(vertices);
   return m;
 }
+
+}  // namespace
+
+HairModel read_tfx(const std::string& path, float radius) { return read_tfx_version(path, radius, kTfx4); }
+
+HairModel read_tfx3(const std::string& path, float radius) { return read_tfx_version(path, radius, kTfx3); }
 
 }  // namespace hb
