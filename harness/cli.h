@@ -12,6 +12,7 @@
 
 #include "core/curve/bezier.h"
 #include "core/hair/hair_model.h"
+#include "core/hair/load.h"
 #include "harness/trace_run.h"
 
 namespace hb::cli {
@@ -23,7 +24,7 @@ struct ModelArgs {
   uint64_t seed = 1;
 
   void add_to(CLI::App& app);
-  HairModel load() const;
+  HairModel load(LoadReport* report = nullptr) const;
 };
 
 /// Adds --threads (0 = all cores) and returns the variable it fills.

@@ -360,8 +360,9 @@ TEST(LoadModel, ExtensionIsCaseInsensitive) {
   EXPECT_EQ(load_model(f.str(), {}).strand_begin, m.strand_begin);
 }
 
-TEST(LoadModel, RejectsUnknownExtension) {
+TEST(LoadModel, RejectsUnknownContent) {
   TempFile f(".obj");
+  write_bytes(f.str(), {'o', ' ', 'c', 'u', 'b', 'e', '\n'});
   std::string msg = error_of([&] { load_model(f.str(), {}); });
   EXPECT_CONTAINS(msg, f.str());
   EXPECT_CONTAINS(msg, ".hair");

@@ -1,14 +1,7 @@
-// libFuzzer target: any bytes as a .tfx file are a model or one hb::Error.
-#include "core/error.h"
-#include "core/hair/load.h"
+// libFuzzer target: any bytes as a .tfx file (TressFX 4 or 3 binary, or
+// TressFX 2 text, told apart by content) are a model or one hb::Error.
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  std::string path = hb::fuzz::as_file(data, size, ".tfx");
-  try {
-    hb::HairModel m = hb::load_model(path, hb::LoadOptions{0.05f, 0, 1});
-    (void)hb::catmull_rom_curves(m);
-  } catch (const hb::Error&) {
-  }
-  return 0;
+  return hb::fuzz::load_or_refuse(data, size, ".tfx", hb::LoadOptions{0.05f, 0, 1});
 }
