@@ -45,5 +45,6 @@ void add_validate(CLI::App& app);
 void add_sweep(CLI::App& app);
 void add_merge(CLI::App& app);
 void add_render(CLI::App& app);
+void add_convert(CLI::App& app);
 
 }  // namespace hb::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   hb::cli::add_sweep(app);
   hb::cli::add_merge(app);
   hb::cli::add_render(app);
+  hb::cli::add_convert(app);
   try {
     hb::set_memory_limit(hb::parse_memory_limit(mem_limit));
     app.parse(argc, argv);

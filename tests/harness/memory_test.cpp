@@ -3,15 +3,12 @@
 // exit code 3 instead of being killed by the kernel.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <tuple>
 
 #include "harness/memory.h"
+#include "tests/test_cli.h"
 #include "tests/test_files.h"
 
 namespace hb {
@@ -37,16 +34,7 @@ TEST(MemoryLimit, ParsesSizesAndRefusesTheRest) {
   }
 }
 
-/// Runs the command line; returns its exit code and what it printed.
-std::pair<int, std::string> run_cli(const std::string& args) {
-  std::string cmd = std::string(HB_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+using test::run_cli;
 
 TEST(MemoryLimit, PastTheLimitACommandStopsWithTheOutOfMemoryMessage) {
   if (!memory_limit_supported()) GTEST_SKIP() << "sanitizer builds cannot take a memory limit";
