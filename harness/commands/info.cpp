@@ -7,6 +7,40 @@
 #include "harness/cli.h"
 
 namespace hb::cli {
+namespace {
+
+/// p10, p50, p90, p99 and max of sorted values, divided by `unit`.
+nlohmann::json percentiles(const std::vector<float>& sorted, float unit) {
+  auto pct = [&](double q) { return sorted.empty() ? 0.0f : sorted[size_t(q * double(sorted.size() - 1))] / unit; };
+  return {{"p10", pct(0.1)}, {"p50", pct(0.5)}, {"p90", pct(0.9)}, {"p99", pct(0.99)}, {"max", pct(1.0)}};
+}
+
+/// Curves per strand, and the d_max percentiles again in units of the median
+/// radius and of the bounding-box diagonal, so models of different scales
+/// (their units differ by orders of magnitude) compare. `dmax` is sorted.
+void add_model_shape(nlohmann::json& j, const HairModel& m, const std::vector<float>& dmax) {
+  size_t lo = SIZE_MAX, hi = 0;
+  for (size_t k = 0; k < m.strand_count(); ++k) {
+    const size_t c = m.strand_size(k) >= 2 ? m.strand_size(k) - 1 : 0;
+    lo = std::min(lo, c), hi = std::max(hi, c);
+  }
+  const size_t strands = m.strand_count();
+  j["curves_per_strand"] = {{"mean", strands ? double(m.curve_count()) / double(strands) : 0.0},
+                            {"min", strands ? lo : 0},
+                            {"max", hi}};
+  std::vector<float> radii(m.points.size());
+  for (size_t i = 0; i < radii.size(); ++i) radii[i] = m.points[i].w;
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  const float median_radius = radii.empty() ? 0.0f : radii[radii.size() / 2];
+  const Box3f b = m.bounds();
+  const float diagonal = length(b.upper - b.lower);
+  j["radius"]["median"] = median_radius;
+  j["bbox_diagonal"] = diagonal;
+  j["dmax_percentiles_in_radius"] = percentiles(dmax, median_radius);
+  j["dmax_percentiles_in_diagonal"] = percentiles(dmax, diagonal);
+}
+
+}  // namespace
 
 void add_info(CLI::App& app) {
   struct Args {
@@ -21,7 +55,8 @@ void add_info(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--out", args->out, "output file (- = stdout)")->capture_default_str();
   sub->callback([args] {
-    HairModel m = args->model.load();
+    LoadReport report;
+    HairModel m = args->model.load(&report);
     std::vector<Curve> curves = catmull_rom_curves(m);
     Box3f b = m.bounds();
     float rmin = INFINITY, rmax = -INFINITY;
@@ -29,7 +64,6 @@ void add_info(CLI::App& app) {
     std::vector<float> dmax(curves.size());
     for (size_t i = 0; i < curves.size(); ++i) dmax[i] = curvature_dmax(curves[i]);
     std::sort(dmax.begin(), dmax.end());
-    auto pct = [&](double q) { return dmax.empty() ? 0.0f : dmax[size_t(q * double(dmax.size() - 1))]; };
     size_t degenerate = 0;
     for (const Curve& c : curves) degenerate += (c.cp[0].xyz() == c.cp[3].xyz()) ? 1 : 0;
     nlohmann::json j;
@@ -40,8 +74,10 @@ void add_info(CLI::App& app) {
     j["zero_length_curves"] = degenerate;
     j["bbox"] = {{b.lower.x, b.lower.y, b.lower.z}, {b.upper.x, b.upper.y, b.upper.z}};
     j["radius"] = {{"min", rmin}, {"max", rmax}};
-    j["dmax_percentiles"] = {{"p10", pct(0.1)}, {"p50", pct(0.5)}, {"p90", pct(0.9)}, {"p99", pct(0.99)},
-                             {"max", pct(1.0)}};
+    j["dmax_percentiles"] = percentiles(dmax, 1.0f);
+    add_model_shape(j, m, dmax);
+    j["format"] = model_format_name(report.format);
+    j["strands_skipped"] = report.strands_skipped;
     nlohmann::json seg = nlohmann::json::array();
     for (float t : args->thetas) {
       size_t n = subdivide_curves(curves, t).size();
