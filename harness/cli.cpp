@@ -25,6 +25,33 @@ HairModel ModelArgs::load(LoadReport* report) const {
   return load_model(path, LoadOptions{radius, densify, seed}, report);
 }
 
+void CameraArgs::add_to(CLI::App& app) {
+  app.add_option("--up-axis", up_axis,
+                 "the model's up axis: y (TressFX, the generated models) or z (Cem Yuksel's .hair)")
+      ->check(CLI::IsMember({"y", "z"}))
+      ->capture_default_str();
+  app.add_option("--front", front,
+                 "the side the model faces, where the default camera stands: +x -x +y -y +z -z (default: +z for "
+                 "y up, as the generated models face; +y for z up, as Cem Yuksel's do; TressFX assets face -z)")
+      ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
+  app.add_option("--eye", eye, "camera position x y z (default: framing the model from the front)")->expected(3);
+  app.add_option("--look-at", look_at, "camera target x y z (default: the model's centre)")->expected(3);
+  app.add_option("--up", up, "camera up vector x y z (default: the up axis)")->expected(3);
+  app.add_option("--fov", fov, "vertical field of view, degrees")->capture_default_str();
+}
+
+CameraSpec CameraArgs::spec() const {
+  CameraSpec s;
+  s.up_axis = parse_up_axis(up_axis);
+  if (!front.empty()) s.front = parse_side(front);
+  auto vec = [](const std::vector<float>& v) { return v.empty() ? std::optional<Vec3f>() : Vec3f{v[0], v[1], v[2]}; };
+  s.eye = vec(eye);
+  s.look_at = vec(look_at);
+  s.up = vec(up);
+  s.fov_deg = fov;
+  return s;
+}
+
 void add_threads(CLI::App& app, unsigned& threads) {
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
 }

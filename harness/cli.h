@@ -13,6 +13,7 @@
 #include "core/curve/bezier.h"
 #include "core/hair/hair_model.h"
 #include "core/hair/load.h"
+#include "core/ray/ray_set.h"
 #include "harness/trace_run.h"
 
 namespace hb::cli {
@@ -25,6 +26,17 @@ struct ModelArgs {
 
   void add_to(CLI::App& app);
   HairModel load(LoadReport* report = nullptr) const;
+};
+
+/// The camera options of rays and render: the model's up axis and front, and
+/// any of eye, target, up vector and field of view replacing the framed camera's.
+struct CameraArgs {
+  std::vector<float> eye, look_at, up;
+  std::string up_axis = "y", front;
+  float fov = 40.0f;
+
+  void add_to(CLI::App& app);
+  CameraSpec spec() const;
 };
 
 /// Adds --threads (0 = all cores) and returns the variable it fills.

@@ -13,13 +13,54 @@ static_assert(std::endian::native == std::endian::little, "file formats are writ
 
 namespace hb {
 
-Camera frame_bounds(const Box3f& bounds, float fov_deg) {
+UpAxis parse_up_axis(const std::string& name) {
+  if (name == "y") return UpAxis::y;
+  if (name == "z") return UpAxis::z;
+  throw Error("unknown up axis '" + name + "'; known: y, z");
+}
+
+Vec3f parse_side(const std::string& name) {
+  const char* sides[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  for (int i = 0; i < 6; ++i) {
+    if (name != sides[i]) continue;
+    Vec3f v(0.0f);
+    v[i / 2] = i % 2 ? -1.0f : 1.0f;
+    return v;
+  }
+  throw Error("unknown side '" + name + "'; known: +x, -x, +y, -y, +z, -z");
+}
+
+Vec3f up_vector(UpAxis up_axis) { return up_axis == UpAxis::y ? Vec3f(0, 1, 0) : Vec3f(0, 0, 1); }
+
+Vec3f default_front(UpAxis up_axis) { return up_axis == UpAxis::y ? Vec3f(0, 0, 1) : Vec3f(0, 1, 0); }
+
+Camera frame_bounds(const Box3f& bounds, float fov_deg, UpAxis up_axis, std::optional<Vec3f> front) {
   Camera cam;
+  cam.up = up_vector(up_axis);
+  const Vec3f side = front ? *front : default_front(up_axis);
+  if (dot(side, cam.up) != 0.0f) throw Error("camera: the front side is along the up axis");
   cam.look_at = bounds.center();
   float radius = 0.5f * length(bounds.extent());
   float dist = radius / std::sin(0.5f * fov_deg * std::numbers::pi_v<float> / 180.0f);
-  cam.eye = cam.look_at + Vec3f(0, 0, dist);
+  // For y up and the +z front this is the camera every earlier ray set was
+  // made with, bit for bit (0 · dist adds nothing, 1 · dist is dist).
+  cam.eye = cam.look_at + side * dist;
   cam.fov_deg = fov_deg;
+  return cam;
+}
+
+Camera camera_for(const Box3f& bounds, const CameraSpec& spec) {
+  if (!(spec.fov_deg > 0.0f && spec.fov_deg < 180.0f))
+    throw Error("camera: the field of view must lie strictly between 0 and 180 degrees, got " +
+                std::to_string(spec.fov_deg));
+  Camera cam = frame_bounds(bounds, spec.fov_deg, spec.up_axis, spec.front);
+  if (spec.look_at) cam.look_at = *spec.look_at;
+  if (spec.eye) cam.eye = *spec.eye;
+  if (spec.up) cam.up = *spec.up;
+  const Vec3f view = cam.look_at - cam.eye;
+  if (!(length(view) > 0.0f)) throw Error("camera: the eye is at the point it looks at");
+  if (!(length(cross(normalize(view), cam.up)) > 1e-6f * length(cam.up)))
+    throw Error("camera: the up vector is zero or along the view direction");
   return cam;
 }
 

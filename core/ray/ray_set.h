@@ -20,9 +20,44 @@ struct Camera {
   float fov_deg = 40.0f;  ///< vertical field of view
 };
 
-/// A camera on the +z side of the bounds, looking at their centre, far enough
-/// that the bounding sphere fills the field of view.
-Camera frame_bounds(const Box3f& bounds, float fov_deg = 40.0f);
+/// The axis a model stands along: TressFX assets and the generated models are
+/// y-up, Cem Yuksel's .hair models z-up.
+enum class UpAxis { y, z };
+
+/// "y" or "z"; anything else is an hb::Error listing these.
+UpAxis parse_up_axis(const std::string& name);
+
+/// The unit vector along the axis: (0, 1, 0) or (0, 0, 1).
+Vec3f up_vector(UpAxis up_axis);
+
+/// The unit vector of a side of the model, "+x", "-x", "+y", "-y", "+z" or
+/// "-z"; anything else is an hb::Error listing these.
+Vec3f parse_side(const std::string& name);
+
+/// The side a model faces when none is given: +z for y up (the generated
+/// models), +y for z up (Cem Yuksel's). TressFX's Direct3D assets face −z.
+Vec3f default_front(UpAxis up_axis);
+
+/// A camera on the `front` side of the bounds (default_front when absent),
+/// looking at their centre, up along the up axis, far enough that the
+/// bounding sphere fills the field of view. Throws hb::Error for a front
+/// along the up axis.
+Camera frame_bounds(const Box3f& bounds, float fov_deg = 40.0f, UpAxis up_axis = UpAxis::y,
+                    std::optional<Vec3f> front = std::nullopt);
+
+/// A model's camera as a config or the command line gives it: framed from
+/// its front, then any field given replaces the framed one.
+struct CameraSpec {
+  UpAxis up_axis = UpAxis::y;
+  std::optional<Vec3f> front;  ///< a unit axis vector (parse_side); default: default_front
+  std::optional<Vec3f> eye, look_at, up;
+  float fov_deg = 40.0f;
+};
+
+/// The camera of `spec` for a model of these bounds. Throws hb::Error for a
+/// field of view outside (0°, 180°), a front along the up axis, an eye at the
+/// target, or an up vector that is zero or along the view direction.
+Camera camera_for(const Box3f& bounds, const CameraSpec& spec);
 
 /// Where pixel (px, py) of a W×H image is, in the order rays are stored: 8×8
 /// tiles row by row, pixels row by row inside a tile (partial tiles at the

@@ -14,6 +14,7 @@ void add_render(CLI::App& app) {
     ModelArgs model;
     std::string variant = "woop-b", out;
     VariantParams params;
+    CameraArgs camera;
     float theta = 0;
     unsigned width = 1024, height = 1024, threads = 0;
     uint64_t max_cost = 0;
@@ -28,6 +29,7 @@ void add_render(CLI::App& app) {
   sub->add_option("--levels", args->params.levels, "L: 2^L line pieces per curve")->capture_default_str();
   sub->add_option("--width", args->width, "image width (the coherent rays' camera)")->capture_default_str();
   sub->add_option("--height", args->height, "image height")->capture_default_str();
+  args->camera.add_to(*sub);
   sub->add_option("--out", args->out, "image file: .png (sRGB, 8 bit) or .exr (linear, half)")->required();
   sub->add_flag("--heatmap", args->heatmap, "colour each pixel by the nodes + leaves its ray visits, with a legend");
   sub->add_option("--max-cost", args->max_cost, "heatmap: the cost drawn brightest (0 = the image's largest), "
@@ -44,6 +46,7 @@ void add_render(CLI::App& app) {
     rc.width = args->width;
     rc.height = args->height;
     rc.levels = args->params.levels;
+    rc.camera = camera_for(curves_bounds(*curves), args->camera.spec());
     with_threads(args->threads, [&] {
       std::unique_ptr<Variant> v = info.make();
       v->build(curves, args->params);

@@ -32,12 +32,19 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "renders", "bool", "false", "also write renders/<model>.png, a shaded image of each model"},
       {"models[]", "name", "string", "", "unique name: the `model` column"},
       {"models[]", "generate", "object", "null", "generate the model (models[].generate below); exactly one of generate and file"},
-      {"models[]", "file", "string", "null", ".hair or .tfx file, relative to the config file's folder"},
+      {"models[]", "file", "string", "null", "model file (.hair, .tfx, .data; the format is told by content), relative to the config file's folder"},
       {"models[]", "style", "string", "null", "the `style` column (default: generate.style, else empty); the analysis draws wavy, curly and fur with the paper's line styles"},
-      {"models[]", "radius", "number", "0", "strand radius in model units (required for .tfx; for .hair > 0 replaces the file's thickness)"},
+      {"models[]", "radius", "number", "0", "strand radius in model units (required for .tfx and .data; for .hair > 0 replaces the file's thickness)"},
       {"models[]", "densify", "integer", "0", "add this many follower strands around every strand"},
       {"models[]", "model_seed", "integer", "1", "seed of densify"},
       {"models[]", "thetas", "number list", "[]", "θ of Algorithm 1 (model units, each > 0) for the variants built per θ; required when there are any"},
+      {"models[]", "up_axis", "string", "\"y\"", "the model's up axis: y (TressFX, the generated models) or z (Cem Yuksel's .hair models)"},
+      {"models[]", "front", "string", "null", "the side the model faces, where its default camera stands: +x, -x, +y, -y, +z or -z, across up_axis (default: +z for y up, as the generated models face; +y for z up, as Cem Yuksel's do; TressFX assets face -z)"},
+      {"models[]", "camera", "object", "null", "the camera of the coherent rays, renders and heatmaps (models[].camera below); default: framed from the model's front"},
+      {"models[].camera", "eye", "number list", "null", "camera position x y z (default: framing the model)"},
+      {"models[].camera", "look_at", "number list", "null", "camera target x y z (default: the model's bounding-box centre)"},
+      {"models[].camera", "up", "number list", "null", "up vector x y z (default: along up_axis)"},
+      {"models[].camera", "fov", "number", "40", "vertical field of view in degrees, in (0, 180)"},
       {"models[].generate", "style", "string", "", "wavy, curly or fur"},
       {"models[].generate", "strands", "integer", "0", "strands to generate (0 = the paper's count: wavy 34000, curly 45000, fur 250000)"},
       {"models[].generate", "seed", "integer", "1", "seed of the generator"},
@@ -207,6 +214,46 @@ ModelConfig parse_model(const json& j, const std::string& path, const std::strin
       s.fail(index_path(s.at("thetas"), i), "θ " + thetas[i].dump() + " is listed twice");
     m.thetas.push_back(t);
   }
+  try {
+    m.camera.up_axis = parse_up_axis(s.string("up_axis"));
+  } catch (const Error& e) {
+    s.fail(s.at("up_axis"), e.what());
+  }
+  if (std::string front = s.string("front"); !front.empty()) {
+    try {
+      m.camera.front = parse_side(front);
+    } catch (const Error& e) {
+      s.fail(s.at("front"), e.what());
+    }
+    if (dot(*m.camera.front, up_vector(m.camera.up_axis)) != 0.0f)
+      s.fail(s.at("front"), "'" + front + "' is along up_axis; the front must lie across it");
+  }
+  json cam = s.get("camera");
+  if (!cam.is_null()) {
+    Section c(cam, s.at("camera"), "models[].camera", source);
+    auto vec3 = [&](const char* key) -> std::optional<Vec3f> {
+      json v = c.get(key);
+      if (v.is_null()) return std::nullopt;
+      if (v.size() != 3) c.fail(c.at(key), "expected three numbers x y z, got " + v.dump());
+      const Vec3f p{v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+      if (!is_finite(p)) c.fail(c.at(key), "must be finite, got " + v.dump());
+      return p;
+    };
+    m.camera.eye = vec3("eye");
+    m.camera.look_at = vec3("look_at");
+    m.camera.up = vec3("up");
+    m.camera.fov_deg = c.get("fov").get<float>();
+    if (!(m.camera.fov_deg > 0.0f && m.camera.fov_deg < 180.0f)) c.fail(c.at("fov"), "must lie in (0, 180) degrees");
+    if (m.camera.eye && m.camera.look_at && *m.camera.eye == *m.camera.look_at)
+      c.fail(c.at("eye"), "is the point look_at names; the camera would look nowhere");
+    if (m.camera.up && !(length(*m.camera.up) > 0.0f)) c.fail(c.at("up"), "must not be zero");
+    s.as_run["camera"] = c.as_run;
+  }
+  // Recorded only when given, so that the configs written before these keys
+  // existed keep their as-run config, and their results stay resumable and
+  // mergeable; the defaults give the camera those results were made with.
+  for (const char* key : {"up_axis", "front", "camera"})
+    if (!j.contains(key)) s.as_run.erase(key);
   as_run = s.as_run;
   return m;
 }

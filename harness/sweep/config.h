@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/ray/ray_set.h"
+
 namespace hb {
 
 /// One documented key of a section ("" is the top level, "models[]" an
@@ -45,6 +47,7 @@ struct ModelConfig {
   unsigned densify = 0;
   uint64_t model_seed = 1;
   std::vector<float> thetas;
+  CameraSpec camera;  ///< up_axis and the camera object's fields
 };
 
 struct VariantConfig {

@@ -93,6 +93,7 @@ struct RaySet {
 /// Everything the builds of one model share.
 struct ModelRun {
   std::shared_ptr<const std::vector<Curve>> curves;
+  Camera camera;  ///< of the coherent rays, renders and heatmaps
   std::vector<RaySet> sets;
   std::map<RayKind, std::vector<Hit>> reference;  ///< the reference variant's hits
   std::unique_ptr<Variant> paired;                ///< the paired_with variant, built once per model
@@ -110,9 +111,10 @@ VariantParams params_of(const SweepConfig& c, const VariantConfig& v, float thet
   return p;
 }
 
-RaySetConfig ray_config(const SweepConfig& c, RayKind kind) {
+RaySetConfig ray_config(const SweepConfig& c, RayKind kind, const Camera& camera) {
   const RayKindConfig& k = kind == RayKind::coherent ? *c.coherent : *c.incoherent;
   RaySetConfig rc;
+  rc.camera = camera;
   rc.width = k.width;
   rc.height = k.height;
   rc.seed = k.seed;
@@ -213,6 +215,7 @@ class Runner {
     ModelRun run;
     try {
       run.curves = std::make_shared<const std::vector<Curve>>(catmull_rom_curves(load_model_config(mc)));
+      run.camera = camera_for(curves_bounds(*run.curves), mc.camera);
     } catch (const Error& e) {
       throw Error(c_.source + ": " + where + ": " + e.what());
     }
@@ -220,11 +223,11 @@ class Runner {
     with_threads(build_threads_, [&] {
       for (RayKind kind : {RayKind::coherent, RayKind::incoherent})
         if (kind == RayKind::coherent ? bool(c_.coherent) : bool(c_.incoherent))
-          run.sets.push_back({kind, make_rays(*run.curves, kind, ray_config(c_, kind))});
+          run.sets.push_back({kind, make_rays(*run.curves, kind, ray_config(c_, kind, run.camera))});
     });
     if (render) {
       progress_->start(mc.name + " render");
-      with_threads(build_threads_, [&] { render_shaded(*run.curves, ray_config(c_, RayKind::coherent), render_path(m)); });
+      with_threads(build_threads_, [&] { render_shaded(*run.curves, ray_config(c_, RayKind::coherent, run.camera), render_path(m)); });
       progress_->finish(render_path(m));
     }
     if (jobs.empty()) return;
@@ -383,7 +386,7 @@ class Runner {
       if (c_.heatmaps && s.kind == RayKind::coherent && has_counters(*v)) {
         fs::path file = fs::path(o_.out_dir) / "heatmaps" /
                         (mc.name + "-" + vc.label + (std::isfinite(j.theta) ? "-" + theta_text(j.theta) : "") + ".png");
-        with_threads(build_threads_, [&] { render_heatmap(*v, *run.curves, ray_config(c_, RayKind::coherent), 0, file.string()); });
+        with_threads(build_threads_, [&] { render_heatmap(*v, *run.curves, ray_config(c_, RayKind::coherent, run.camera), 0, file.string()); });
       }
     }
     return rows;

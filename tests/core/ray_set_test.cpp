@@ -1,6 +1,11 @@
 // Ray and hit files: round trips, and a file that is not a whole number of
 // records (truncated, or not such a file) is one hb::Error naming the offset.
+// Cameras: framed from a model's front for either up axis, the y-up default
+// unchanged bit for bit, overrides, and refusals.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 #include "core/error.h"
 #include "core/ray/ray_set.h"
@@ -40,6 +45,81 @@ TEST(RayFiles, RoundTripAndTruncation) {
   test::write_bytes(rf.str(), {});
   EXPECT_TRUE(read_rays(rf.str()).empty());
   EXPECT_THROW(read_rays("/nonexistent/rays.bin"), Error);
+}
+
+const Box3f kBox{{-1, 2, -3}, {3, 8, 1}};  // centre (1, 5, -1), half diagonal sqrt(4 + 9 + 4)
+
+/// The distance at which the bounding sphere fills a 40° field of view, as frame_bounds computes it.
+float framing_distance() {
+  return 0.5f * length(kBox.extent()) / std::sin(0.5f * 40.0f * std::numbers::pi_v<float> / 180.0f);
+}
+
+TEST(Camera, YUpDefaultIsTheCameraOfEarlierRaySets) {
+  // The formula every committed result's rays were made with, spelled out.
+  const Camera c = frame_bounds(kBox);
+  const Vec3f centre = kBox.center();
+  EXPECT_EQ(c.look_at, centre);
+  EXPECT_EQ(c.eye, centre + Vec3f(0, 0, framing_distance()));
+  EXPECT_EQ(c.up, Vec3f(0, 1, 0));
+  EXPECT_EQ(c.fov_deg, 40.0f);
+  const Camera d = camera_for(kBox, CameraSpec{});
+  EXPECT_EQ(d.eye, c.eye);
+  EXPECT_EQ(d.look_at, c.look_at);
+  EXPECT_EQ(d.up, c.up);
+  EXPECT_EQ(coherent_rays(d, 16, 8).front().dir, coherent_rays(c, 16, 8).front().dir);
+}
+
+TEST(Camera, ZUpLooksFromPlusYWithZUp) {
+  CameraSpec s;
+  s.up_axis = UpAxis::z;
+  const Camera c = camera_for(kBox, s);
+  EXPECT_EQ(c.up, Vec3f(0, 0, 1));
+  EXPECT_EQ(c.look_at, Vec3f(1, 5, -1));
+  EXPECT_FLOAT_EQ(c.eye.x, 1.0f);
+  EXPECT_FLOAT_EQ(c.eye.y, 5.0f + framing_distance());
+  EXPECT_FLOAT_EQ(c.eye.z, -1.0f);
+  // The centre pixel's ray looks along −y; the top row's rays rise along +z.
+  const std::vector<Ray> rays = coherent_rays(c, 1, 3);
+  EXPECT_NEAR(rays[1].dir.y, -1.0f, 1e-6f);
+  EXPECT_GT(rays[0].dir.z, 0.1f);
+}
+
+TEST(Camera, FrontAndOverrides) {
+  CameraSpec s;
+  s.front = parse_side("-z");  // where TressFX assets face
+  Camera c = camera_for(kBox, s);
+  EXPECT_FLOAT_EQ(c.eye.z, -1.0f - framing_distance());
+  EXPECT_EQ(c.up, Vec3f(0, 1, 0));
+  s.eye = Vec3f(10, 0, 0);
+  s.look_at = Vec3f(0, 1, 0);
+  s.up = Vec3f(0, 0, -1);
+  s.fov_deg = 30;
+  c = camera_for(kBox, s);
+  EXPECT_EQ(c.eye, Vec3f(10, 0, 0));
+  EXPECT_EQ(c.look_at, Vec3f(0, 1, 0));
+  EXPECT_EQ(c.up, Vec3f(0, 0, -1));
+  EXPECT_EQ(c.fov_deg, 30.0f);
+  EXPECT_EQ(parse_side("+x"), Vec3f(1, 0, 0));
+  EXPECT_EQ(parse_side("-y"), Vec3f(0, -1, 0));
+  EXPECT_EQ(parse_up_axis("z"), UpAxis::z);
+}
+
+TEST(Camera, RefusesWhatCannotLook) {
+  auto refusal = [](const CameraSpec& s) { return test::error_of([&] { camera_for(kBox, s); }); };
+  CameraSpec s;
+  s.fov_deg = 0;
+  EXPECT_CONTAINS(refusal(s), "field of view");
+  s = {};
+  s.front = parse_side("+y");
+  EXPECT_CONTAINS(refusal(s), "front side is along the up axis");
+  s = {};
+  s.eye = kBox.center();
+  EXPECT_CONTAINS(refusal(s), "the eye is at the point it looks at");
+  s = {};
+  s.up = Vec3f(0, 0, 3);  // along the default view direction (−z)
+  EXPECT_CONTAINS(refusal(s), "up vector");
+  EXPECT_CONTAINS(test::error_of([] { parse_side("up"); }), "known: +x, -x, +y, -y, +z, -z");
+  EXPECT_CONTAINS(test::error_of([] { parse_up_axis("Y"); }), "known: y, z");
 }
 
 }  // namespace

@@ -104,6 +104,16 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
       {[](json& j) { j["reference"] = "woop-b"; }, "reference: 'woop-b' is not the label"},
       {[](json& j) { j["paired_with"] = "woop-b"; }, "paired_with: 'woop-b' is not the label"},
       {[](json& j) { j["paired_with"] = "quant-bt"; }, "paired_with: 'quant-bt' is built per θ"},
+      {[](json& j) { j["models"][0]["up_axis"] = "x"; }, "models[0].up_axis: unknown up axis 'x'; known: y, z"},
+      {[](json& j) { j["models"][0]["front"] = "z"; }, "models[0].front: unknown side 'z'"},
+      {[](json& j) { j["models"][0]["front"] = "-y"; }, "models[0].front: '-y' is along up_axis"},
+      {[](json& j) { j["models"][0]["camera"] = {{"eye", {1, 2}}}; }, "models[0].camera.eye: expected three numbers"},
+      {[](json& j) { j["models"][0]["camera"] = {{"up", {1, "a", 2}}}; }, "models[0].camera.up[1]: expected numbers"},
+      {[](json& j) { j["models"][0]["camera"] = {{"up", {0, 0, 0}}}; }, "models[0].camera.up: must not be zero"},
+      {[](json& j) { j["models"][0]["camera"] = {{"fov", 180}}; }, "models[0].camera.fov: must lie in (0, 180)"},
+      {[](json& j) { j["models"][0]["camera"] = {{"eye", {1, 2, 3}}, {"look_at", {1, 2, 3}}}; },
+       "models[0].camera.eye: is the point look_at names"},
+      {[](json& j) { j["models"][1]["camera"] = {{"zoom", 2}}; }, "models[1].camera.zoom: unknown key"},
   };
   for (const Case& c : cases) {
     json j = minimal();
@@ -111,6 +121,41 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
     std::string msg = error_of(j);
     EXPECT_NE(msg.find(c.expected), std::string::npos) << "expected \"" << c.expected << "\" in \"" << msg << "\"";
   }
+}
+
+TEST(SweepConfig, AModelNamesItsUpAxisFrontAndCamera) {
+  json j = minimal();
+  j["models"][0]["up_axis"] = "z";
+  j["models"][0]["front"] = "-x";
+  j["models"][1]["camera"] = {{"eye", {1, 2, 3}}, {"up", {0, 0, 1}}, {"fov", 25}};
+  SweepConfig c = parse_sweep_config(j, "/cfg/test.json");
+  EXPECT_EQ(c.models[0].camera.up_axis, UpAxis::z);
+  EXPECT_EQ(c.models[0].camera.front, Vec3f(-1, 0, 0));
+  EXPECT_FALSE(c.models[0].camera.eye);
+  EXPECT_EQ(c.models[1].camera.up_axis, UpAxis::y);
+  EXPECT_FALSE(c.models[1].camera.front);
+  EXPECT_EQ(c.models[1].camera.eye, Vec3f(1, 2, 3));
+  EXPECT_FALSE(c.models[1].camera.look_at);
+  EXPECT_EQ(c.models[1].camera.up, Vec3f(0, 0, 1));
+  EXPECT_EQ(c.models[1].camera.fov_deg, 25.0f);
+  // What was given is in the as-run config, and it parses to the same again.
+  EXPECT_EQ(c.as_run["models"][0]["up_axis"], "z");
+  EXPECT_EQ(c.as_run["models"][1]["camera"]["fov"], 25);
+  EXPECT_TRUE(c.as_run["models"][1]["camera"]["look_at"].is_null());
+  SweepConfig again = parse_sweep_config(c.as_run, "/cfg/test.json");
+  EXPECT_EQ(again.models[1].camera.eye, c.models[1].camera.eye);
+  EXPECT_EQ(again.models[0].camera.front, c.models[0].camera.front);
+}
+
+TEST(SweepConfig, CameraKeysLeftOutStayOutOfTheAsRunConfig) {
+  // So the results of configs written before these keys stay resumable and mergeable.
+  SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
+  for (const json& m : c.as_run["models"])
+    for (const char* key : {"up_axis", "front", "camera"}) EXPECT_FALSE(m.contains(key)) << key;
+  EXPECT_EQ(c.models[0].camera.up_axis, UpAxis::y);
+  EXPECT_FALSE(c.models[0].camera.front || c.models[0].camera.eye || c.models[0].camera.look_at ||
+               c.models[0].camera.up);
+  EXPECT_EQ(c.models[0].camera.fov_deg, 40.0f);
 }
 
 TEST(SweepConfig, MergeReadsThePlanWithoutTheModelFiles) {
