@@ -13,6 +13,8 @@
 
 #include "core/curve/bezier.h"
 #include "core/hair/hair_model.h"
+#include "core/hair/load.h"
+#include "core/ray/ray_set.h"
 #include "harness/trace_run.h"
 
 namespace hb::cli {
@@ -24,7 +26,18 @@ struct ModelArgs {
   uint64_t seed = 1;
 
   void add_to(CLI::App& app);
-  HairModel load() const;
+  HairModel load(LoadReport* report = nullptr) const;
+};
+
+/// The camera options of rays and render: the model's up axis and front, and
+/// any of eye, target, up vector and field of view replacing the framed camera's.
+struct CameraArgs {
+  std::vector<float> eye, look_at, up;
+  std::string up_axis = "y", front;
+  float fov = 40.0f;
+
+  void add_to(CLI::App& app);
+  CameraSpec spec() const;
 };
 
 /// θ of Algorithm 1 for the variants over Bθ: --theta in model units, or
@@ -59,5 +72,6 @@ void add_validate(CLI::App& app);
 void add_sweep(CLI::App& app);
 void add_merge(CLI::App& app);
 void add_render(CLI::App& app);
+void add_convert(CLI::App& app);
 
 }  // namespace hb::cli

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/ray/ray_set.h"
+
 namespace hb {
 
 /// One documented key of a section ("" is the top level, "models[]" an
@@ -46,6 +48,7 @@ struct ModelConfig {
   uint64_t model_seed = 1;
   std::vector<float> thetas;
   std::vector<double> segments_per_curve;  ///< instead of thetas: θ found per model (core/curve/theta_search.h)
+  CameraSpec camera;  ///< up_axis and the camera object's fields
 };
 
 struct VariantConfig {
