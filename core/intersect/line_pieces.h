@@ -66,7 +66,7 @@ inline RayCurve to_ray_space_scalar(const RayPrecomp& r, const Curve& c) {
 
 /// The four control points at once (SSE, lanes = control points): the very
 /// operations of to_ray_space_scalar in the same order, so the same bits
-/// (tests/core/line_pieces_test.cpp checks it).
+/// (tests/core/intersect/line_pieces_test.cpp checks it).
 [[gnu::always_inline]] inline RayCurve to_ray_space(const RayPrecomp& r, const Curve& c) {
 #if defined(__SSE2__)
   const CurveLanes l = to_frame_lanes(c, r.ray.org, r.space);

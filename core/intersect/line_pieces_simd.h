@@ -2,7 +2,7 @@
 // of a whole curve at L = 3 fill one register. Every lane performs exactly the
 // operations of the scalar intersect_piece (line_pieces.h), in the same order,
 // with the same min/max argument order, so hits are bit-identical to the
-// scalar reference (tests/core/line_pieces_test.cpp checks it). Without AVX2
+// scalar reference (tests/core/intersect/line_pieces_test.cpp checks it). Without AVX2
 // at compile time this falls back to the scalar test.
 #pragma once
 

@@ -16,7 +16,7 @@
 #include "harness/agreement.h"
 #include "harness/ray_sets.h"
 #include "harness/trace_run.h"
-#include "tests/core/bvh_invariants.h"
+#include "tests/core/bvh/bvh_invariants.h"
 #include "tests/test_util.h"
 #include "variants/bvh_variant.h"
 #include "variants/registry.h"

@@ -1,4 +1,4 @@
-// The order traversal visits found children in (core/bvh/traversal.h): the
+// The order traversal visits found children in (core/bvh/traverse/child_order.h): the
 // sorting networks over entry_key order the children by entry distance with
 // ties in child order, as a stable sort does, for every count of children.
 #include <gtest/gtest.h>
