@@ -1,11 +1,11 @@
-"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench} RESULTS_DIR [--out ...]"""
+"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench,paper} RESULTS_DIR [--out ...]"""
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
 
-from . import bench, build_time, claims, fig1, fig4, fig5, fig6, table1
+from . import bench, build_time, claims, fig1, fig4, fig5, fig6, paper, table1
 from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load_rounds, skipped
 
 COMMANDS = {
@@ -18,6 +18,8 @@ COMMANDS = {
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
     "bench": "issue #7's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
+    "paper": "the paper's quantitative statements against one or more runs, one Markdown report with "
+             "the figures (--out FILE.md; not in all)",
 }
 
 
@@ -31,19 +33,24 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help in COMMANDS.items():
         s = sub.add_parser(name, help=help, description=help)
-        if name == "bench":
+        if name == "paper":
+            s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR", nargs="+",
+                           help="one or more sweeps' results, each judged on its own")
+        elif name == "bench":
             s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR", nargs="+",
                            help="a sweep's results, or several rounds of one config (scripts/bench): "
                                 "each row's medians are then over the repetitions of all rounds")
         else:
             s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR")
-        if name == "table1":
+        if name == "paper":
+            s.add_argument("--out", type=Path, metavar="FILE.md", required=True, help="the report")
+        elif name == "table1":
             s.add_argument("--out", type=Path, metavar="FILE.csv", help="the CSV; .md and .tex are written "
                            "beside it (default RESULTS_DIR/figures/table1.csv)")
         else:
             s.add_argument("--out", type=Path, metavar="DIR",
                            help="output directory (default RESULTS_DIR/figures)")
-        if name in ("all", "fig5", "table1", "claims"):
+        if name in ("all", "fig5", "table1", "claims", "paper"):
             s.add_argument("--threads", type=int,
                            help="MRPS measured with this many threads (default: the most in the run)")
         if name == "fig5":
@@ -80,6 +87,14 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    if args.command == "paper":  # several folders, each loaded on its own, not pooled as rounds
+        try:
+            for path in paper.run(args.results_dir, args.out, args.threads):
+                print(f"wrote {path}")
+        except ResultsError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        return 0
     try:
         dirs = args.results_dir if isinstance(args.results_dir, list) else [args.results_dir]
         res = load_rounds(dirs)
