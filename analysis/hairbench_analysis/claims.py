@@ -203,15 +203,21 @@ def c7_build_linear(run: Run) -> list[Verdict]:
     return out
 
 
+def obb_bytes(run: Run, model: str):
+    """Quant(Bθ)'s and Woop(Bθ)'s OBB bytes by θ, at every θ both were built at with OBBs (fitted builds aside)."""
+    b = builds(without_fits(run.runs))
+    q, w = (rows(b, model, v).set_index("theta")["mem_obb"] for v in (QUANT_BT, WOOP_BT))
+    common = w.index.intersection(q.index)
+    common = common[w[common] > 0]
+    if common.empty:
+        raise Missing(f"no θ where both {QUANT_BT} and {WOOP_BT} were built and {WOOP_BT} has OBBs")
+    return q[common], w[common]
+
+
 def c8_inner_obbs(run: Run) -> list[Verdict]:
     def checks(model):
-        b = builds(without_fits(run.runs))
-        q, w = (rows(b, model, v).set_index("theta")["mem_obb"] for v in (QUANT_BT, WOOP_BT))
-        common = w.index.intersection(q.index)
-        common = common[w[common] > 0]
-        if common.empty:
-            raise Missing(f"no θ where both {QUANT_BT} and {WOOP_BT} were built and {WOOP_BT} has OBBs")
-        ratios = q[common] / w[common]
+        q, w = obb_bytes(run, model)
+        ratios, common = q / w, q.index
         worst = ratios.idxmax()
         return [(bool(ratios.max() <= OBB_WELL_BELOW),
                  f"{QUANT_BT}/{WOOP_BT} OBB memory at θ {', '.join(f'{t:g}' for t in common)}: "

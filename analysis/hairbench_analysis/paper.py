@@ -134,13 +134,8 @@ def smallest_theta_memory(variant: str):
 
 
 def obb_memory(run, model):
-    b = builds(without_fits(run.runs))
-    q, w = (rows(b, model, v).set_index("theta")["mem_obb"] for v in (QUANT_BT, WOOP_BT))
-    common = w.index.intersection(q.index)
-    common = common[w[common] > 0]
-    if common.empty:
-        raise Missing(f"no θ where {QUANT_BT} and {WOOP_BT} were both built with OBBs")
-    ratios = q[common] / w[common]
+    q, w = claims.obb_bytes(run, model)
+    ratios = q / w
     return ratios.min(), f"smallest over θ, at θ={ratios.idxmin():g}"  # "up to": the best case
 
 
