@@ -19,31 +19,19 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   if (params.leaf_size < 1 || params.leaf_size > NodeRef::kMaxLeafSize)
     throw Error("--leaf-size " + std::to_string(params.leaf_size) + " is outside 1 … 16");
   report_ = {};
-  const VariantInfo& info = find_variant(name_);
-  // option_value refuses values outside each option's declared choices.
-  std::string kernel = option_value(info, params.options, "kernel").get<std::string>();
-  simd_ = kernel == "simd";
-  report_.extra["kernel"] = simd_ && kSimdPieces ? "simd" : "scalar";
-  std::string leaf = option_value(info, params.options, "leaf").get<std::string>();
+  opt_ = decode_options(find_variant(name_), params.options, comp_.layout.quantize, report_.extra);
+  report_.extra["kernel"] = opt_.simd && kSimdPieces ? "simd" : "scalar";
   LayoutConfig layout = comp_.layout;
-  layout.leaf = leaf == "boxes" ? LeafLayout::boxes : (leaf == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
-  report_.extra["leaf"] = leaf;
-  width_ = option_value(info, params.options, "width").get<unsigned>();
-  report_.extra["width"] = width_;
-  if (comp_.layout.quantize) {
-    std::string frame = option_value(info, params.options, "quant_frame").get<std::string>();
-    layout.framed_quant = frame == "own";
-    report_.extra["quant_frame"] = frame;
-  } else if (params.options.contains("quant_frame")) {
-    throw Error(name_ + ": option quant_frame: only variants with quantized nodes take it");
-  }
+  layout.leaf = opt_.leaf;
+  layout.framed_quant = opt_.framed_quant;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
   unsigned max_level = std::min<unsigned>(kMaxSubdivisionLevel, params.levels);
   BuilderConfig cfg;
   cfg.leaf_size = params.leaf_size;
-  cfg.width = width_;
+  cfg.width = opt_.width;
+  cfg.costs = opt_.costs;
   cfg.policy = comp_.policy;
   cfg.seed = params.seed;
   BuildTree tree;
@@ -60,19 +48,20 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
 
   bvh_ = Bvh{};
   bvh8_ = Bvh8{};
-  if (width_ == 8) finish_build(bvh8_, tree, curves, params.levels, layout, cfg.costs);
-  else finish_build(bvh_, tree, curves, params.levels, layout, cfg.costs);
+  if (opt_.width == 8) finish_build(bvh8_, tree, curves, params.levels, layout);
+  else finish_build(bvh_, tree, curves, params.levels, layout);
 }
 
 template <int W>
 void BvhVariant::finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves,
-                              unsigned levels, const LayoutConfig& layout, const SahCosts& costs) {
+                              unsigned levels, const LayoutConfig& layout) {
   auto t2 = std::chrono::steady_clock::now();
   out = write_nodes<W>(tree, std::move(curves), levels, layout);
   report_.compress_seconds = seconds_since(t2);
   report_.primitives = tree.prims.size();
 
-  BvhStatistics st = compute_statistics(out, costs);
+  // Under our costs whatever the build's, so that sah_cost compares across builds.
+  BvhStatistics st = compute_statistics(out, SahCosts{});
   report_.memory = out.memory();
   report_.aabb_nodes = st.aabb_nodes;
   report_.quant_nodes = st.quant_nodes;
@@ -84,7 +73,7 @@ void BvhVariant::finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_
   pick_trace(out);
 }
 
-template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf>
+template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf, bool Cull>
 void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std::span<Hit> hits,
                              TraversalCounters* total) {
   const BvhOf<W>& bvh = [&]() -> const BvhOf<W>& {
@@ -96,7 +85,7 @@ void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std
     TraversalCounters local;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
-      traverse_as<W, Count, Simd, Quant, Leaf>(bvh, RayPrecomp(rays[i]), hits[i], local);
+      traverse_as<W, Count, Simd, Quant, Leaf, Cull>(bvh, RayPrecomp(rays[i]), hits[i], local);
     }
     if constexpr (Count) per_thread.local() += local;
   });
@@ -107,11 +96,18 @@ template <int W>
 void BvhVariant::pick_trace(const BvhOf<W>& bvh) {
   auto pick = [&]<bool Simd>() {
     with_layout(traversal_layout(bvh), [&]<QuantFrames Q, LeafLayout L>() {
-      trace_ = &trace_tiles<false, Simd, W, Q, L>;
-      trace_counted_ = &trace_tiles<true, Simd, W, Q, L>;
+      trace_ = &trace_tiles<false, Simd, W, Q, L, true>;
+      trace_counted_ = &trace_tiles<true, Simd, W, Q, L, true>;
+      // Without the cull only for the paper's leaves, the ablation's case.
+      if constexpr (L == LeafLayout::refs) {
+        if (!opt_.cull) {
+          trace_ = &trace_tiles<false, Simd, W, Q, L, false>;
+          trace_counted_ = &trace_tiles<true, Simd, W, Q, L, false>;
+        }
+      }
     });
   };
-  if (simd_) pick.template operator()<true>();
+  if (opt_.simd) pick.template operator()<true>();
   else pick.template operator()<false>();
 }
 
@@ -130,30 +126,93 @@ std::optional<TraversalCounters> BvhVariant::trace_counted(std::span<const Ray> 
 }  // namespace hb
 
 namespace hb {
-std::vector<VariantOption> bvh_variant_options(bool quantized) {
+namespace {
+
+/// One option of the compositions: its declaration and the field of
+/// BvhOptions its value sets (values refused before set() sees them).
+struct BvhOptionRow {
+  VariantOption option;
+  bool quantized_only;
+  void (*set)(BvhOptions&, const nlohmann::json&);
+};
+
+const std::vector<BvhOptionRow>& option_table() {
   using T = OptionType;
-  std::vector<VariantOption> options = {
-      {"kernel", T::string, "simd",
-       "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
-       "Both give the same hits bit for bit",
-       {"simd", "scalar"}},
-      {"leaf", T::string, "refs",
-       "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
-       "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is loaded; "
-       "obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
-       {"refs", "boxes", "obbs"}},
-      {"width", T::integer, 4,
-       "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
-       "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide AVX node tests",
-       {4, 8}}};
-  if (quantized)
-    options.push_back({"quant_frame", T::string, "parent",
-                       "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
-                       "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "
-                       "(24 B more, as Embree's quantized BVH8 nodes), so nothing is carried and children are coded in the "
-                       "union of their own boxes",
-                       {"parent", "own"}});
-  return options;
+  using json = nlohmann::json;
+  static const std::vector<BvhOptionRow> rows = {
+      {{"kernel", T::string, "simd",
+        "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
+        "Both give the same hits bit for bit",
+        {"simd", "scalar"}},
+       false,
+       [](BvhOptions& o, const json& v) { o.simd = v == "simd"; }},
+      {{"leaf", T::string, "refs",
+        "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
+        "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is "
+        "loaded; obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
+        {"refs", "boxes", "obbs"}},
+       false,
+       [](BvhOptions& o, const json& v) {
+         o.leaf = v == "boxes" ? LeafLayout::boxes : (v == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
+       }},
+      {{"width", T::integer, 4,
+        "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "
+        "as Embree's BVH8 on AVX2 (256, 448 and 112 B; an OBB node of up to four children 224 B), with 8-wide "
+        "AVX node tests",
+        {4, 8}},
+       false,
+       [](BvhOptions& o, const json& v) { o.width = v.get<unsigned>(); }},
+      {{"cull", T::string, "on",
+        "on: a leaf's segment is skipped when the ray misses the box of its control points across the ray (a "
+        "conservative cull, our extension); off: the paper's leaf test, the line pieces of every segment a leaf "
+        "holds (leaf refs only). The same hits either way",
+        {"on", "off"}},
+       false,
+       [](BvhOptions& o, const json& v) { o.cull = v == "on"; }},
+      {{"sah", T::string, "ours",
+        "ours: SAH costs AABB node 1, OBB node 3, segment 6, oriented splits searched everywhere; embree: "
+        "Embree's hair builder's, OBB node 5 and oriented splits only where the best world split costs more "
+        "than 0.7 of a leaf (the paper states neither)",
+        {"ours", "embree"}},
+       false,
+       [](BvhOptions& o, const json& v) { o.costs = v == "embree" ? SahCosts::embree() : SahCosts{}; }},
+      {{"quant_frame", T::string, "parent",
+        "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
+        "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "
+        "(24 B more, as Embree's quantized BVH8 nodes), so nothing is carried and children are coded in the "
+        "union of their own boxes",
+        {"parent", "own"}},
+       true,
+       [](BvhOptions& o, const json& v) { o.framed_quant = v == "own"; }},
+  };
+  return rows;
+}
+
+}  // namespace
+
+BvhOptions decode_options(const VariantInfo& info, const nlohmann::json& options, bool quantized,
+                          nlohmann::json& extra) {
+  BvhOptions out;
+  for (const BvhOptionRow& row : option_table()) {
+    const std::string& key = row.option.key;
+    if (row.quantized_only && !quantized) {
+      if (options.contains(key)) throw Error(info.name + ": option " + key + ": only variants with quantized nodes take it");
+      continue;
+    }
+    nlohmann::json value = option_value(info, options, key);  // refuses values outside the choices
+    row.set(out, value);
+    extra[key] = value;
+  }
+  if (!out.cull && out.leaf != LeafLayout::refs)
+    throw Error(info.name + ": option cull \"off\" takes leaf \"refs\" only (boxed leaves test their boxes instead)");
+  return out;
+}
+
+std::vector<VariantOption> bvh_variant_options(bool quantized) {
+  std::vector<VariantOption> out;
+  for (const BvhOptionRow& row : option_table())
+    if (quantized || !row.quantized_only) out.push_back(row.option);
+  return out;
 }
 
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c) {

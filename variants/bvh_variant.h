@@ -21,6 +21,17 @@ struct Composition {
   LayoutConfig layout;
 };
 
+/// What a composition's options choose (the table in bvh_variant.cpp maps
+/// each option onto one field).
+struct BvhOptions {
+  bool simd = true;                    ///< kernel: simd, or scalar (the reference)
+  LeafLayout leaf = LeafLayout::refs;  ///< leaf: refs, boxes or obbs
+  unsigned width = 4;                  ///< width: 4 or 8
+  bool framed_quant = false;           ///< quant_frame: parent (false) or own
+  bool cull = true;                    ///< cull: on, or off (the paper's leaf test)
+  SahCosts costs;                      ///< sah: ours, or embree
+};
+
 class BvhVariant final : public Variant {
  public:
   BvhVariant(Composition c, std::string name) : comp_(c), name_(std::move(name)) {}
@@ -29,17 +40,17 @@ class BvhVariant final : public Variant {
   std::optional<TraversalCounters> trace_counted(std::span<const Ray> rays, std::span<Hit> hits) const override;
   const BuildReport& report() const override { return report_; }
   /// The hierarchy as built: 4-wide (the paper's, option width 4) or 8-wide.
-  unsigned width() const { return width_; }
+  unsigned width() const { return opt_.width; }
   const Bvh& bvh() const { return bvh_; }
   const Bvh8& bvh8() const { return bvh8_; }
 
  private:
   template <int W>
   void finish_build(BvhOf<W>& out, const BuildTree& tree, std::shared_ptr<const std::vector<Curve>> curves,
-                    unsigned levels, const LayoutConfig& layout, const SahCosts& costs);
+                    unsigned levels, const LayoutConfig& layout);
   /// Traces rays into hits, summing counters into *total when counting.
   using TraceFn = void (*)(const BvhVariant&, std::span<const Ray>, std::span<Hit>, TraversalCounters*);
-  template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf>
+  template <bool Count, bool Simd, int W, QuantFrames Quant, LeafLayout Leaf, bool Cull>
   static void trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std::span<Hit> hits,
                           TraversalCounters* total);
   /// The trace functions of the hierarchy just built, uncounted and counted.
@@ -48,8 +59,7 @@ class BvhVariant final : public Variant {
 
   Composition comp_;
   std::string name_;  ///< the registry name, for its declared options
-  bool simd_ = true;  ///< option "kernel": "simd" (default) or "scalar", the reference
-  unsigned width_ = 4;  ///< option "width": 4 (bvh_) or 8 (bvh8_); the other stays empty
+  BvhOptions opt_;  ///< as the last build's options chose; width 4 fills bvh_, 8 bvh8_
   Bvh bvh_;
   Bvh8 bvh8_;
   /// Chosen when it is built, so that no ray asks the width, kernel or layout.
@@ -62,9 +72,15 @@ class BvhVariant final : public Variant {
 #include "variants/registry.h"
 
 namespace hb {
-/// The options a composition accepts: every one "kernel", "leaf" and
-/// "width", those with quantized nodes also "quant_frame".
+/// The options a composition accepts: every one "kernel", "leaf", "width",
+/// "cull" and "sah", those with quantized nodes also "quant_frame".
 std::vector<VariantOption> bvh_variant_options(bool quantized);
+
+/// The options of variant `info` (values given in `options`, else the
+/// defaults), each also written to `extra` for the build's provenance; an
+/// hb::Error for a value refused or a combination not built.
+BvhOptions decode_options(const VariantInfo& info, const nlohmann::json& options, bool quantized,
+                          nlohmann::json& extra);
 
 /// The registry entry of a composition; it uses θ exactly when it is over segments.
 VariantInfo bvh_variant(std::string name, std::string paper_name, std::string description, Composition c);

@@ -1,11 +1,11 @@
-"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench,paper} RESULTS_DIR [--out ...]"""
+"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench,paper,ablations} RESULTS_DIR [--out ...]"""
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
 
-from . import bench, build_time, claims, fig1, fig4, fig5, fig6, paper, table1
+from . import ablations, bench, build_time, claims, fig1, fig4, fig5, fig6, paper, table1
 from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load_rounds, skipped
 
 COMMANDS = {
@@ -19,7 +19,10 @@ COMMANDS = {
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
     "bench": "issue #7's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
     "paper": "the paper's quantitative statements against one or more runs, one Markdown report with "
-             "the figures (--out FILE.md; not in all)",
+             "the figures (--out FILE.md; not in all); with --ablations, which switch explains each that "
+             "does not hold",
+    "ablations": "every statement of paper again per VARIANT@TAG switch of an ablation sweep "
+                 "(configs/ablations.json), per model (RESULTS_DIR/ablations.md; not in all)",
 }
 
 
@@ -44,13 +47,21 @@ def parser() -> argparse.ArgumentParser:
             s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR")
         if name == "paper":
             s.add_argument("--out", type=Path, metavar="FILE.md", required=True, help="the report")
+            s.add_argument("--ablations", type=Path, metavar="DIR",
+                           help="an ablation sweep's results (configs/ablations.json): the report names the "
+                                "switches that flip each statement that does not hold; DIR/ablations.md too")
+            s.add_argument("--build-size", type=Path, metavar="DIR",
+                           help="a sweep of one model at several sizes (configs/ablations-build-size.json): "
+                                "§4.1's linear build time on one model")
+        elif name == "ablations":
+            s.add_argument("--out", type=Path, metavar="FILE.md", help="default RESULTS_DIR/ablations.md")
         elif name == "table1":
             s.add_argument("--out", type=Path, metavar="FILE.csv", help="the CSV; .md and .tex are written "
                            "beside it (default RESULTS_DIR/figures/table1.csv)")
         else:
             s.add_argument("--out", type=Path, metavar="DIR",
                            help="output directory (default RESULTS_DIR/figures)")
-        if name in ("all", "fig5", "table1", "claims", "paper"):
+        if name in ("all", "fig5", "table1", "claims", "paper", "ablations"):
             s.add_argument("--threads", type=int,
                            help="MRPS measured with this many threads (default: the most in the run)")
         if name == "fig5":
@@ -82,6 +93,7 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
         "build-time": lambda: build_time.run(res, out),
         "claims": lambda: claims.run(res, out, args.threads),
         "bench": lambda: bench.run(res, out),
+        "ablations": lambda: ablations.run(res.dir, args.out, args.threads),
     }
 
 
@@ -89,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     if args.command == "paper":  # several folders, each loaded on its own, not pooled as rounds
         try:
-            for path in paper.run(args.results_dir, args.out, args.threads):
+            for path in paper.run(args.results_dir, args.out, args.threads, args.ablations, args.build_size):
                 print(f"wrote {path}")
         except ResultsError as e:
             print(f"error: {e}", file=sys.stderr)
@@ -109,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
         table_csv = out / "table1.csv"
     todo = steps(args, res, out, table_csv)
     if args.command == "all":
-        todo = {"fig1": lambda: fig1.run(res, out)} | {k: v for k, v in todo.items() if k != "bench"}
+        todo = {"fig1": lambda: fig1.run(res, out)} | {k: v for k, v in todo.items() if k not in ("bench", "ablations")}
     else:
         todo = {args.command: todo[args.command]}
     status = 0

@@ -321,19 +321,33 @@ def _cell_text(c: Cell, style: str) -> str:
     return f"{c.value:.4g}{vs} **{c.verdict}** ({c.note})"
 
 
-def markdown(runs: list[claims.Run], table: dict, out_dir: Path) -> str:
+def provenance(meta: dict) -> str:
+    """"commit C, clean, CPU X" from a meta.json."""
+    git, cpu = meta.get("git") or {}, meta.get("cpu") or {}
+    git = git if isinstance(git, dict) else {"commit": git}
+    cpu = cpu.get("model") if isinstance(cpu, dict) else cpu
+    return (f"commit {git.get('commit', '?')}"
+            f"{' (dirty)' if git.get('dirty') else ', clean' if git.get('dirty') is False else ''}, CPU {cpu or '?'}")
+
+
+def paper_text_for(s: Statement, style: str) -> str:
+    """The paper's value for a model of this style, short."""
+    v = paper_value(s, style)
+    if v is None:
+        return "no number"
+    if isinstance(v, tuple):
+        return f"{v[0]:.2f}–{v[1]:.2f}"
+    return str(v) if isinstance(v, Bound) else f"{v:.3g}"
+
+
+def markdown(runs: list[claims.Run], table: dict, out_dir: Path, explanations: list[str] = ()) -> str:
     names = [f"{r.res.dir.name}/{m}" for r in runs for m in r.res.models]
     lines = ["# The paper's statements on our results", "",
              "M. Martinek et al., \"Compressed Bounding Volume Hierarchies for Efficient Ray Tracing of Disperse "
              "Hair\", VMV 2018, against:", ""]
     for r in runs:
-        git, cpu = r.res.meta.get("git") or {}, r.res.meta.get("cpu") or {}
-        git = git if isinstance(git, dict) else {"commit": git}
-        cpu = cpu.get("model") if isinstance(cpu, dict) else cpu
-        lines.append(f"- `{r.res.dir}`: commit {git.get('commit', '?')}"
-                     f"{' (dirty)' if git.get('dirty') else ', clean' if git.get('dirty') is False else ''}, "
-                     f"CPU {cpu or '?'}, MRPS at {r.threads} threads (medians over repetitions), "
-                     f"models {', '.join(r.res.models)}")
+        lines.append(f"- `{r.res.dir}`: {provenance(r.res.meta)}, MRPS at {r.threads} threads (medians over "
+                     f"repetitions), models {', '.join(r.res.models)}")
     lines += ["", "The paper's absolute MRPS and MB come from another machine and other models: they are shown, "
               "but every statement is judged as a ratio between variants (or a share). Verdict per model: "
               f"*{HOLDS}* = same side of 1 as the paper and within ±{TOLERANCE:.0%} of its value (or its bound "
@@ -351,7 +365,8 @@ def markdown(runs: list[claims.Run], table: dict, out_dir: Path) -> str:
         verdict = overall([c.verdict for c in cells.values()])
         lines.append(f"| {s.id} | {s.section} | {s.text} | {_paper_text(s)} | " + " | ".join(texts)
                      + f" | **{verdict}** |")
-    lines += ["", "## Figures", ""]
+    lines += [""] + list(explanations)
+    lines += ["## Figures", ""]
     for r in runs:
         figures = r.res.dir / FIGURES_DIR
         lines += [f"### {r.res.dir}", ""]
@@ -366,10 +381,24 @@ def markdown(runs: list[claims.Run], table: dict, out_dir: Path) -> str:
     return "\n".join(lines)
 
 
-def run(results_dirs: list[Path], out_file: Path, threads: int | None = None) -> list[Path]:
+def overall_verdicts(table: dict) -> dict:
+    return {sid: overall([c.verdict for c in cells.values()]) for sid, cells in table.items()}
+
+
+def run(results_dirs: list[Path], out_file: Path, threads: int | None = None, ablations_dir: Path | None = None,
+        sizes_dir: Path | None = None) -> list[Path]:
+    from . import ablations  # it builds on this module
     folders = [load(d) for d in results_dirs]
     out_file = Path(out_file)
     out_file.parent.mkdir(parents=True, exist_ok=True)
     runs, table = evaluate(folders, threads)
-    out_file.write_text(markdown(runs, table, out_file.parent))
-    return [out_file]
+    written = []
+    a = None
+    if ablations_dir is not None:
+        a = ablations.evaluate(load(ablations_dir), threads)
+        (a.res.dir / "ablations.md").write_text(ablations.markdown(a) + "\n")
+        written.append(a.res.dir / "ablations.md")
+    sizes = load(sizes_dir) if sizes_dir is not None else None
+    why = ablations.explanations(overall_verdicts(table), a, sizes, out_file.parent)
+    out_file.write_text(markdown(runs, table, out_file.parent, why))
+    return [out_file] + written

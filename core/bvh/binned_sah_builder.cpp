@@ -80,6 +80,8 @@ class Builder {
     auto frame_box = [&](uint32_t i) -> const Box3f& { return ctx_.scratch[i]; };
     Split best = build::object_split(ctx_, r.begin, r.end, world_box, Split::world, cfg_.costs.aabb_node, area);
     if (!oriented) return best;
+    const SahCosts& c = cfg_.costs;
+    if (c.oriented_gate > 0 && best.cost <= c.oriented_gate * c.prim * area * float(r.size())) return best;
     Rng rng = ctx_.rng_for(r.begin, r.end, 1);
     if (cfg_.policy.hair_space_split) {
       Frame f = ctx_.random_hair_space(rng, r.begin, r.end);

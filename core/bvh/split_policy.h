@@ -25,14 +25,23 @@ struct SplitPolicy {
   bool oriented_candidates() const { return hair_space_split || orientation_clustering; }
 };
 
-/// SAH constants, Embree's BVH4 hair values (bvh4.h: travCostAligned = 1,
-/// travCostUnaligned = 3, intCost = 6): an OBB node costs three AABB nodes,
-/// a primitive six. Cost of a node over set S with children C_i:
+/// SAH constants. Cost of a node over set S with children C_i:
 ///   C_node · A(S) + C_prim · Σ A(C_i) · |C_i|,  A = half surface area.
+/// Ours (the default): an OBB node costs three AABB nodes, a primitive six,
+/// and oriented candidates are searched at every split. embree(): the values
+/// of Embree's hair builder (bvh_builder_hair.h: travCostAligned 1,
+/// travCostUnaligned 5, intCost 6), which searches oriented candidates only
+/// where the best world-space split costs more than 0.7 of the range as one
+/// leaf. The paper states neither.
 struct SahCosts {
   float aabb_node = 1.0f;  ///< traversal of an AABB (or quantized) node
   float obb_node = 3.0f;   ///< traversal of an OBB node
   float prim = 6.0f;       ///< one primitive (curve segment) test
+  /// Oriented candidates only where the best world split costs more than
+  /// this times C_prim · A(S) · |S|; 0: always.
+  float oriented_gate = 0.0f;
+
+  static constexpr SahCosts embree() { return {1.0f, 5.0f, 6.0f, 0.7f}; }
 };
 
 }  // namespace hb

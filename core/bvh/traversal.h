@@ -42,14 +42,15 @@ TraversalLayout traversal_layout(const BvhOf<W>& bvh) {
 /// only the paper's quantized nodes and boxed leaves keep frames, so the
 /// others skip all work for them. It descends into the nearest child directly
 /// and pushes the others far to near. A stack entry is 16 bytes; frames go to
-/// a parallel array.
-template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf>
+/// a parallel array. Cull false drops the leaves' hull cull (an ablation:
+/// the paper's leaf test); the hits are the same.
+template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
 void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
   using namespace detail;
   if (bvh.root.is_empty() || !r.valid()) return;
   constexpr bool Boxes = Leaf != LeafLayout::refs;
   const NodePrefetch<W, Leaf> prefetch_node(bvh);
-  const LeafTest<Count, Simd, Leaf, W> visit_leaf(bvh);
+  const LeafTest<Count, Simd, Leaf, W, Cull> visit_leaf(bvh);
   auto needs_frame = [](NodeRef c) {
     return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };

@@ -200,10 +200,17 @@ TEST(SweepConfig, ReadmeIsTheKeyTable) {
 }
 
 TEST(SweepConfig, ShippedConfigsParse) {
-  for (const char* name : {"quick.json", "paper.json", "bench.json"}) {
+  for (const char* name : {"quick.json", "paper.json", "bench.json", "paper-scale.json", "ablations-build-size.json"}) {
     std::string path = std::string(HB_SOURCE_DIR) + "/configs/" + name;
     if (!std::filesystem::exists(path)) continue;
     EXPECT_NO_THROW(read_sweep_config(path)) << path;
+  }
+  // Those of the real grooms, whose files (../shared/data) a checkout may lack: their keys only.
+  for (const char* name : {"paper-real.json", "ablations.json"}) {
+    std::string path = std::string(HB_SOURCE_DIR) + "/configs/" + name;
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path;
+    EXPECT_NO_THROW(parse_sweep_config(json::parse(in), path, ModelFiles::unchecked)) << path;
   }
   EXPECT_NO_THROW(read_sweep_config(std::string(HB_SOURCE_DIR) + "/configs/quick.json"));
 }

@@ -73,9 +73,11 @@ struct Case {
   unsigned leaf_size = 4;
   unsigned width = 4;         ///< option "width": children per inner node
   std::string quant_frame = "parent";  ///< option "quant_frame" (quantized variants): "own" for framed nodes
+  std::string cull = "on";    ///< option "cull": "off" tests every segment's pieces
+  std::string sah = "ours";   ///< option "sah": "embree" for Embree's hair builder's costs
   friend void PrintTo(const Case& c, std::ostream* os) {
     *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ", width " << c.width
-        << ", quant_frame " << c.quant_frame << ")";
+        << ", quant_frame " << c.quant_frame << ", cull " << c.cull << ", sah " << c.sah << ")";
   }
 };
 
@@ -147,6 +149,8 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     p.options["leaf"] = c.leaf;
     p.options["width"] = c.width;
     if (c.quant_frame != "parent") p.options["quant_frame"] = c.quant_frame;
+    p.options["cull"] = c.cull;
+    p.options["sah"] = c.sah;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -178,6 +182,8 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       // The hull cull (segment_cull.h) skips segments: at most 2^L pieces each,
       // and some pieces wherever a hit was found.
       EXPECT_LE(counters->piece_tests, counters->segment_loads << p.levels);
+      // Without the cull every loaded segment's pieces are tested, one at least.
+      if (c.cull == "off") EXPECT_GE(counters->piece_tests, counters->segment_loads);
       size_t kind_hits = 0;
       for (const Hit& h : got) kind_hits += h.valid();
       if (kind_hits) EXPECT_GT(counters->piece_tests, 0u);
@@ -241,6 +247,8 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   if (i.param.quant_frame != "parent") n += "_framed";
   if (i.param.leaf != "refs") n += "_" + i.param.leaf + std::to_string(i.param.leaf_size);
   if (i.param.width != 4) n += "_w" + std::to_string(i.param.width);
+  if (i.param.cull != "on") n += "_nocull";
+  if (i.param.sah != "ours") n += "_sah_" + i.param.sah;
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 }
@@ -258,6 +266,14 @@ INSTANTIATE_TEST_SUITE_P(Wide, VariantTest, ::testing::ValuesIn(cases(true, {"ra
 INSTANTIATE_TEST_SUITE_P(WideLeaf1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "refs", 1, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideBoxedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "fur"}, "boxes", 8, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideOrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
+// The ablations' switches: the paper's leaf test without the hull cull, and Embree's SAH costs.
+std::vector<Case> with(std::vector<Case> cs, const char* cull, const char* sah) {
+  for (Case& c : cs) c.cull = cull, c.sah = sah;
+  return cs;
+}
+INSTANTIATE_TEST_SUITE_P(NoCull, VariantTest, ::testing::ValuesIn(with(cases(true, {"random", "curly", "fur"}), "off", "ours")), case_name);
+INSTANTIATE_TEST_SUITE_P(WideNoCull, VariantTest, ::testing::ValuesIn(with(cases(true, {"curly"}, "refs", 4, 8), "off", "ours")), case_name);
+INSTANTIATE_TEST_SUITE_P(EmbreeSah, VariantTest, ::testing::ValuesIn(with(cases(true, {"random", "curly", "fur"}), "on", "embree")), case_name);
 // Quantized nodes with their own frames (option quant_frame "own"), with each kind of leaf and width.
 INSTANTIATE_TEST_SUITE_P(FramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "wavy", "curly", "fur"})), case_name);
 INSTANTIATE_TEST_SUITE_P(FramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"random", "fur"}, "boxes", 8)), case_name);
@@ -393,7 +409,8 @@ TEST(Variants, UnknownNameListsTheKnownOnes) {
 TEST(Variants, BuildRefusesOptionValuesOutsideTheirChoices) {
   // What a sweep config refuses as it is read, a build refuses too (trace, demo, tests).
   const std::pair<const char*, nlohmann::json> bad[] = {
-      {"width", 6}, {"width", "8"}, {"leaf", "cubes"}, {"kernel", "fast"}, {"quant_frame", "node"}};
+      {"width", 6}, {"width", "8"}, {"leaf", "cubes"}, {"kernel", "fast"}, {"quant_frame", "node"},
+      {"cull", false}, {"sah", "pbrt"}};
   auto curves = std::make_shared<const std::vector<Curve>>(test::random_hair(50, 3));
   auto refused = [&](const char* variant, const char* key, const nlohmann::json& value) {
     VariantParams p;
@@ -410,6 +427,53 @@ TEST(Variants, BuildRefusesOptionValuesOutsideTheirChoices) {
     for (const auto& [key, value] : bad) refused(variant, key, value);
   // A variant without quantized nodes takes no quant_frame at all.
   refused("woop-b", "quant_frame", "own");
+}
+
+TEST(Variants, CullOffTestsMorePiecesOfTheSameTreeForTheSameHits) {
+  const Scene& s = scene("fur");
+  for (const char* name : {"aabb-b", "woop-bt", "quant-bt"}) {
+    VariantParams on, off;
+    on.theta = off.theta = 0.05f;
+    off.options["cull"] = "off";
+    std::unique_ptr<Variant> a = find_variant(name).make(), b = find_variant(name).make();
+    a->build(s.curves, on);
+    b->build(s.curves, off);
+    EXPECT_EQ(*a->report().bvh_hash, *b->report().bvh_hash) << name << ": the cull is traversal's only";
+    EXPECT_EQ(b->report().extra.at("cull"), "off");
+    for (const auto& [kind, rays] : s.rays) {
+      std::vector<Hit> ha(rays.size()), hb(rays.size());
+      std::optional<TraversalCounters> ca = a->trace_counted(rays, ha), cb = b->trace_counted(rays, hb);
+      EXPECT_TRUE(test::same_hits(rays, ha, hb, 0.0f)) << name << " " << kind;
+      EXPECT_EQ(ca->segment_tests, cb->segment_tests) << name << " " << kind;
+      EXPECT_GT(cb->piece_tests, ca->piece_tests) << name << " " << kind << ": the cull skipped nothing";
+    }
+  }
+  // Boxed leaves test their boxes instead: no cull to turn off.
+  VariantParams p;
+  p.options["cull"] = "off";
+  p.options["leaf"] = "boxes";
+  EXPECT_THROW(find_variant("woop-b").make()->build(s.curves, p), Error);
+}
+
+TEST(Variants, EmbreeSahChangesOrientedBuildsOnly) {
+  const Scene& s = scene("fur");
+  auto hash = [&](const char* name, const char* sah) {
+    VariantParams p;
+    p.theta = 0.05f;
+    p.options["sah"] = sah;
+    std::unique_ptr<Variant> v = find_variant(name).make();
+    v->build(s.curves, p);
+    return std::make_pair(*v->report().bvh_hash, *v->report().obb_nodes);
+  };
+  // AABB hierarchies search no oriented splits and keep no OBBs: the OBB cost and the gate do not reach them.
+  EXPECT_EQ(hash("aabb-bt", "ours"), hash("aabb-bt", "embree"));
+  for (const char* name : {"woop-b", "woop-bt", "quant-bt"}) {
+    auto [ours, ours_obbs] = hash(name, "ours");
+    auto [embree, embree_obbs] = hash(name, "embree");
+    EXPECT_NE(ours, embree) << name;
+    // A dearer OBB node, searched less often: fewer of them.
+    EXPECT_LT(embree_obbs, ours_obbs) << name;
+  }
 }
 
 TEST(Variants, HybridPoliciesReallyUseOrientedBoxes) {

@@ -2,7 +2,8 @@
 // they reference; boxed leaves (core/bvh/leaf_boxes.h) first test all their
 // segments' boxes at once and then only the segments whose box the ray
 // enters. A segment is culled by its control-point hull (segment_cull.h) and
-// otherwise tested by its 2^(L−s) line pieces (core/intersect/).
+// otherwise tested by its 2^(L−s) line pieces (core/intersect/); without the
+// cull (Cull false, the paper's leaf test) every segment's pieces are tested.
 #pragma once
 
 #include <algorithm>
@@ -19,7 +20,7 @@ namespace hb::detail {
 
 /// The leaf test of a hierarchy, made once per ray: what it reads of the
 /// hierarchy is loaded once, not at every leaf.
-template <bool Count, bool Simd, LeafLayout Leaf, int W>
+template <bool Count, bool Simd, LeafLayout Leaf, int W, bool Cull = true>
 struct LeafTest {
   static constexpr bool Boxes = Leaf != LeafLayout::refs;
   const BvhOf<W>& bvh;
@@ -46,7 +47,7 @@ struct LeafTest {
       const RayCurve rc = to_ray_space(r, curves[own.curve()]);
       // The hull cull, except behind oriented leaf boxes, which leave it
       // too little to cull to pay for itself.
-      if (Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
+      if (Cull && Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
       const SegmentRef seg = own.with_curve(bvh.model_curve(uint32_t(own.curve())));
       unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
                              : intersect_segment(r, rc, seg, bvh.levels, hit);
