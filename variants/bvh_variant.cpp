@@ -166,14 +166,16 @@ const std::vector<BvhOptionRow>& option_table() {
         "on: a leaf's segment is skipped when the ray misses the box of its control points across the ray (a "
         "conservative cull, our extension); off: the paper's leaf test, the line pieces of every segment a leaf "
         "holds (leaf refs only). The same hits either way",
-        {"on", "off"}},
+        {"on", "off"},
+        /*later=*/true},
        false,
        [](BvhOptions& o, const json& v) { o.cull = v == "on"; }},
       {{"sah", T::string, "ours",
         "ours: SAH costs AABB node 1, OBB node 3, segment 6, oriented splits searched everywhere; embree: "
         "Embree's hair builder's, OBB node 5 and oriented splits only where the best world split costs more "
         "than 0.7 of a leaf (the paper states neither)",
-        {"ours", "embree"}},
+        {"ours", "embree"},
+        /*later=*/true},
        false,
        [](BvhOptions& o, const json& v) { o.costs = v == "embree" ? SahCosts::embree() : SahCosts{}; }},
       {{"quant_frame", T::string, "parent",

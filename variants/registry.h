@@ -26,6 +26,9 @@ struct VariantOption {
   /// The values it may take; empty: any of its type. A sweep config with
   /// another value fails as it is read, not at the build.
   std::vector<nlohmann::json> choices = {};
+  /// Newer than kept results: at its default it is left out of a sweep's
+  /// recorded config, so that --resume still takes the folders made before it.
+  bool later = false;
 
   /// "string", "bool" or "integer", as configs/README.md names the type.
   std::string type_name() const;

@@ -319,7 +319,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
     json value = obj.contains(o.key) ? obj[o.key] : o.default_value;
     if (std::string why = o.refusal(value); !why.empty()) s.fail(s.at(o.key), why);
     v.options[o.key] = value;
-    s.as_run[o.key] = value;
+    if (!o.later || value != o.default_value) s.as_run[o.key] = value;
   }
   as_run = s.as_run;
   return v;

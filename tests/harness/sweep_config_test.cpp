@@ -220,6 +220,12 @@ TEST(SweepConfig, NewKeysLeftOutLeaveAsRunAsBefore) {
   SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
   EXPECT_FALSE(c.as_run["models"][0].contains("segments_per_curve"));
   EXPECT_FALSE(c.as_run["variants"][1].contains("fit_memory_of"));
+  // Variant options newer than kept results too, at their defaults; given, they are recorded.
+  EXPECT_FALSE(c.as_run["variants"][1].contains("cull") || c.as_run["variants"][1].contains("sah"));
+  EXPECT_TRUE(c.as_run["variants"][1].contains("leaf"));
+  json later = minimal();
+  later["variants"][1] = {{"name", "quant-bt"}, {"cull", "off"}};
+  EXPECT_EQ(parse_sweep_config(later, "/cfg/test.json").as_run["variants"][1]["cull"], "off");
   json j = minimal();
   j["models"][0].erase("thetas");
   j["models"][0]["segments_per_curve"] = {1.5, 3};
