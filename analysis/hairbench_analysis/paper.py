@@ -8,8 +8,10 @@ Absolute MRPS and MB of the paper's machine and models do not carry over, so eve
 judged as a ratio between variants (or a share). A number is judged on its side of 1 (faster or
 slower, more or less memory) and on its size: *holds* = same side and within ±25 % of the paper's
 value; *direction only* = same side, further off; *does not hold* = the other side, or a bound the
-paper states broken. A share (of build time, of visits), or a real groom against the paper's range
-when that range lies on both sides of 1, has no side: it holds within ±25 % and else does not hold.
+paper states broken. A share (of build time, of visits) has no side: it holds within ±25 % and else
+does not hold. A real groom is judged against the range over the paper's three models; where that
+range lies on both sides of 1 the paper's models disagree on the side, so it holds only inside the
+range itself (no tolerance) and else does not hold.
 *cannot judge* = no data or no number in the paper (the reason is given).
 """
 from __future__ import annotations
@@ -263,8 +265,10 @@ def judge(value: float, paper, share: bool) -> str:
     if isinstance(paper, Bound):
         return HOLDS if paper(value) else NOT
     lo, hi = paper if isinstance(paper, tuple) else (paper, paper)
+    if lo < 1 < hi:  # the paper's models on both sides of 1: inside their range, or not
+        return HOLDS if lo <= value <= hi else NOT
     near = lo * (1 - TOLERANCE) <= value <= hi * (1 + TOLERANCE)
-    if share or (lo < 1 < hi):  # a share, or a range of the paper's models on both sides of 1: size only
+    if share:  # no side: size only
         return HOLDS if near else NOT
     if (value > 1) != (lo > 1):
         return NOT
@@ -354,7 +358,7 @@ def markdown(runs: list[claims.Run], table: dict, out_dir: Path, explanations: l
               f"kept); *{DIRECTION}* = same side, further off; *{NOT}* = the other side, or the bound broken; "
               f"*{CANNOT}* = why is given. A statement's verdict is its worst judged model's. Models: ours "
               f"{', '.join(f'{a} ↔ paper {b}' for a, b in PAPER_MODEL.items())} (by the style column); other "
-              "styles (real grooms) against the range over the paper's three models. Equal memory is read "
+              "styles (real grooms) against the range over the paper's three models (where that range lies on both sides of 1, only a value inside it holds). Equal memory is read "
               "from builds fitted to a budget when the sweep has them (fit_memory_of), else interpolated, as "
               "table1 does; each cell says which.", "",
               "| id | § | statement | paper | " + " | ".join(names) + " | verdict |",

@@ -80,3 +80,15 @@ def test_command_on_the_kept_runs(tmp_path):
         row = [line for line in lines if line.startswith(f"| {s.id} |")]
         assert len(row) == 1 and row[0].count("|") == 6 + len(models)
     assert "fit_memory_of embree" in out.read_text()  # paper-real's Bθ builds fitted to Embree's memory
+
+
+def test_a_range_on_both_sides_of_one_holds_only_inside_it():
+    # Quant/Woop(Bθ) coherent at equal memory: the paper's wavy 0.99, curly 1.30, dog 1.70.
+    rng = (21.8 / 22.1, 29.3 / 17.2)
+    assert paper.judge(1.2, rng, share=False) == HOLDS
+    assert paper.judge(0.9, rng, share=False) == NOT  # within 25 % of 0.99, but slower than Woop
+    assert paper.judge(1.9, rng, share=False) == NOT
+    # A range on one side keeps the tolerance and the direction.
+    assert paper.judge(1.1, (1.27, 1.54), share=False) == HOLDS
+    assert paper.judge(1.05, (1.41, 1.70), share=False) == DIRECTION
+    assert paper.judge(0.9, (1.27, 1.54), share=False) == NOT
