@@ -15,7 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(HAIRBENCH_NATIVE "Compile for the host CPU (-march=native); the bench preset sets it" OFF)
-# The SIMD kernels (core/bvh/node_tests.h, core/intersect/line_pieces_simd.h)
+# The SIMD kernels (core/bvh/layout/, core/intersect/line_pieces_simd.h)
 # need AVX2; x86-64-v3 (Haswell, 2013, and later) has it. Set x86-64 for an
 # older CPU: the kernels then fall back to the scalar reference.
 set(HAIRBENCH_ISA "x86-64-v3" CACHE STRING "-march= level of portable builds (x86-64-v3 for the SIMD kernels)")

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/bvh/nodes.h"
+#include "core/bvh/node_ref.h"
 #include "core/curve/segment.h"
 #include "core/math/vec.h"
 

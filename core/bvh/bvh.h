@@ -9,8 +9,10 @@
 #include <memory>
 #include <vector>
 
+#include "core/bvh/layout/aabb_node.h"
+#include "core/bvh/layout/obb_node.h"
+#include "core/bvh/layout/quant_node.h"
 #include "core/bvh/memory_bytes.h"
-#include "core/bvh/nodes.h"
 #include "core/curve/bezier.h"
 #include "core/curve/segment.h"
 
@@ -67,9 +69,11 @@ struct BvhOf {
 
   MemoryBytes memory() const {
     MemoryBytes m;
-    m.aabb = aabb_nodes.size() * sizeof(AABBNode<W>);
-    m.quant = quant_nodes.size() * sizeof(QuantNode<W>) + framed_quant_nodes.size() * sizeof(FramedQuantNode<W>);
-    m.obb = obb_nodes.size() * sizeof(OBBNode<W>) + obb4_nodes.size() * sizeof(OBBNode<4>);
+    add_nodes<AABBNode<W>>(m, aabb_nodes.size());
+    add_nodes<QuantNode<W>>(m, quant_nodes.size());
+    add_nodes<FramedQuantNode<W>>(m, framed_quant_nodes.size());
+    add_nodes<OBBNode<W>>(m, obb_nodes.size());
+    add_nodes<OBBNode<4>>(m, obb4_nodes.size());
     m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_refs32.size() * sizeof(SegmentRef32) + leaf_boxes.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;

@@ -26,7 +26,7 @@
 
 #include "core/bvh/build_tree.h"
 #include "core/bvh/bvh.h"
-#include "core/bvh/node_tests.h"
+#include "core/bvh/layout/child_test.h"
 
 namespace hb {
 

@@ -19,4 +19,11 @@ struct MemoryBytes {
   uint64_t total() const { return aabb + quant + obb + leaf + curves + bvh_unsplit; }
 };
 
+/// Adds `count` nodes of a layout to the category the layout names
+/// (Node::kMemoryCategory), at their size.
+template <class Node>
+void add_nodes(MemoryBytes& m, uint64_t count) {
+  m.*Node::kMemoryCategory += count * sizeof(Node);
+}
+
 }  // namespace hb

@@ -7,6 +7,9 @@
 
 namespace hb {
 
+/// Branching factors a hierarchy may have: the paper's 4 and our 8.
+inline constexpr int kMaxWidth = 8;
+
 enum class NodeType : uint8_t {
   aabb = 0,   ///< AABBNode4, 128 B
   obb = 1,    ///< OBBNode4, 224 B

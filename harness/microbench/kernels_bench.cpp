@@ -8,8 +8,10 @@
 #include <cstring>
 #include <memory>
 
+#include "core/bvh/layout/aabb_node.h"
+#include "core/bvh/layout/obb_node.h"
+#include "core/bvh/layout/quant_node.h"
 #include "core/bvh/leaf_boxes.h"
-#include "core/bvh/node_tests.h"
 #include "core/hair/generate.h"
 #include "core/intersect/line_pieces_simd.h"
 #include "core/math/random.h"

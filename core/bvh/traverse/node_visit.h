@@ -1,12 +1,12 @@
 // One visit of an inner node: its children's boxes tested against the ray
-// (core/bvh/node_tests.h), and those the ray enters written to a Found with
-// their entry distance and, where a child needs one, its frame: a quantized
-// child of the paper's layout its decoded box, a boxed leaf the ray in its box.
+// (the child test of its layout, core/bvh/layout/), and those the ray enters
+// written to a Found with their entry distance and, where a child needs one,
+// its frame: a quantized child of the paper's layout its decoded box, a boxed
+// leaf the ray in its box.
 #pragma once
 
 #include "core/bvh/bvh.h"
 #include "core/bvh/leaf_boxes.h"
-#include "core/bvh/node_tests.h"
 #include "core/bvh/traverse/stack.h"
 
 namespace hb::detail {

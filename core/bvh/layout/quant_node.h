@@ -1,56 +1,21 @@
-// The three node layouts of Martinek et al. 2018 (Sections 3.2, 3.3), 4-wide
-// with the byte counts the paper states, and the same layouts 8-wide (our
-// extension, as Embree's BVH8 on AVX2). Fields are structure-of-arrays over
-// the W children so a SIMD kernel loads one field for all of them at once.
+// The quantized node of Martinek et al. 2018 (Section 3.3), whose children
+// are 8-bit boxes in the frame its parent kept, 4-wide with the byte count the
+// paper states and 8-wide (our extension); the framed quantized node, which
+// keeps its own frame (our extension); their codes; and the child test of
+// each: the scalar reference and one SIMD version over the W lanes, which
+// also hand over the child boxes they decoded.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
+#include "core/bvh/layout/child_test.h"
+#include "core/bvh/memory_bytes.h"
 #include "core/bvh/node_ref.h"
 #include "core/math/vec.h"
 
 namespace hb {
-
-/// Branching factors a hierarchy may have: the paper's 4 and our 8.
-inline constexpr int kMaxWidth = 8;
-
-/// AABB node (Section 3.2): "an AABB consumes 128 bytes (96 bytes for the
-/// bounds and 32 bytes for the four child pointers)" (W = 4; 256 B for W = 8).
-template <int W>
-struct alignas(64) AABBNode {
-  float lower_x[W];  ///< box minima, x, one per child
-  float upper_x[W];
-  float lower_y[W];
-  float upper_y[W];
-  float lower_z[W];
-  float upper_z[W];  ///< (24·W B of bounds)
-  NodeRef child[W];  ///< 8·W B
-
-  Box3f box(int i) const { return {{lower_x[i], lower_y[i], lower_z[i]}, {upper_x[i], upper_y[i], upper_z[i]}}; }
-  void set_box(int i, const Box3f& b) {
-    lower_x[i] = b.lower.x; lower_y[i] = b.lower.y; lower_z[i] = b.lower.z;
-    upper_x[i] = b.upper.x; upper_y[i] = b.upper.y; upper_z[i] = b.upper.z;
-  }
-};
-using AABBNode4 = AABBNode<4>;
-static_assert(sizeof(AABBNode4) == 128, "Padding issue? The paper's AABB node is 128 B");
-static_assert(sizeof(AABBNode<8>) == 256);
-
-/// OBB node (Section 3.2): "an OBB consumes almost twice as much, i.e. 224
-/// bytes (192 bytes for the transformation matrices as well as 32 bytes for its
-/// children)" (W = 4; 448 B for W = 8). Child i's matrix maps world space
-/// affinely onto the unit box [0,1]^3 that bounds the child: p' = M·p + T. The
-/// ray parameter t is the same in both spaces, so hits compare without conversion.
-template <int W>
-struct alignas(32) OBBNode {
-  float m[3][4][W];  ///< 48·W B  m[row][col][child]; col 3 is the translation T
-  NodeRef child[W];  ///< 8·W B
-};
-using OBBNode4 = OBBNode<4>;
-static_assert(sizeof(OBBNode4) == 224, "Padding issue? The paper's OBB node is 224 B");
-static_assert(sizeof(OBBNode<8>) == 448);
 
 /// Quantized AABB node (Section 3.3): "56 bytes per quantized AABB (24 bytes
 /// for the bounds and 32 bytes for the four child pointers)" (W = 4; 112 B for
@@ -65,6 +30,9 @@ struct alignas(8) QuantNode {
   uint8_t lower_z[W];
   uint8_t upper_z[W];  ///< (6·W B of bounds)
   NodeRef child[W];    ///< 8·W B
+
+  /// The category memory accounting counts these nodes in.
+  static constexpr uint64_t MemoryBytes::*kMemoryCategory = &MemoryBytes::quant;
 };
 using QuantNode4 = QuantNode<4>;
 static_assert(sizeof(QuantNode4) == 56, "Padding issue? The paper's quantized node is 56 B");
@@ -81,6 +49,8 @@ struct alignas(8) FramedQuantNode {
   QuantNode<W> q;  ///< the paper's node: the children's codes and references
   float start[3];  ///< the grid's origin, per axis
   float step[3];   ///< one code's width, per axis: start + 255·step ≥ the node's upper bound
+
+  static constexpr uint64_t MemoryBytes::*kMemoryCategory = &MemoryBytes::quant;
 };
 static_assert(sizeof(FramedQuantNode<4>) == 80 && sizeof(FramedQuantNode<8>) == 136);
 
@@ -147,6 +117,95 @@ Box3f decode_child_box(const QuantNode<W>& n, int i, const Box3f& frame) {
            decode_lower(frame.lower.z, step.z, n.lower_z[i])},
           {decode_upper(frame.upper.x, step.x, n.upper_x[i]), decode_upper(frame.upper.y, step.y, n.upper_y[i]),
            decode_upper(frame.upper.z, step.z, n.upper_z[i])}};
+}
+
+// ---- Child tests ---------------------------------------------------------------
+
+/// The paper's node: child boxes decoded in its frame `frame` (the box its
+/// parent kept), into `boxes`.
+template <int W>
+ChildHits<W> intersect_children_scalar(const QuantNode<W>& n, const Box3f& frame, const RayPrecomp& r, float tfar,
+                                       DecodedBoxes<W>& boxes) {
+  ChildHits<W> h;
+  for (int i = 0; i < W; ++i) {
+    if (n.child[i].is_empty()) continue;
+    const Box3f b = decode_child_box(n, i, frame);
+    for (int a = 0; a < 3; ++a) boxes.b[a][i] = b.lower[a], boxes.b[3 + a][i] = b.upper[a];
+    if (detail::slab_box(r, b, tfar, h.entry[i])) h.mask |= 1 << i;
+  }
+  return h;
+}
+
+/// A framed quantized node (its frame is its own); `boxes` as above.
+template <int W>
+ChildHits<W> intersect_children_scalar(const FramedQuantNode<W>& n, const RayPrecomp& r, float tfar,
+                                       DecodedBoxes<W>& boxes) {
+  ChildHits<W> h;
+  for (int i = 0; i < W; ++i) {
+    if (n.q.child[i].is_empty()) continue;
+    const Box3f b = decode_child_box(n, i);
+    for (int a = 0; a < 3; ++a) boxes.b[a][i] = b.lower[a], boxes.b[3 + a][i] = b.upper[a];
+    if (detail::slab_box(r, b, tfar, h.entry[i])) h.mask |= 1 << i;
+  }
+  return h;
+}
+
+#if defined(__AVX2__)
+namespace detail {
+/// The slab test of W decoded boxes, which go to `boxes` in their lanes.
+template <int W>
+[[gnu::always_inline]] inline ChildHits<W> decoded_boxes_hits(const RayPrecomp& r, float tfar, Vf<W> lx, Vf<W> ux,
+                                                              Vf<W> ly, Vf<W> uy, Vf<W> lz, Vf<W> uz,
+                                                              const NodeRef (&child)[W], DecodedBoxes<W>& boxes) {
+  ChildHits<W> h;
+  h.mask = slab_boxes<W>(r, lx, ux, ly, uy, lz, uz, tfar, h.entry) & live_children(child);
+  lx.store(boxes.b[0]), ly.store(boxes.b[1]), lz.store(boxes.b[2]);
+  ux.store(boxes.b[3]), uy.store(boxes.b[4]), uz.store(boxes.b[5]);
+  return h;
+}
+}  // namespace detail
+#endif
+
+/// intersect_children_scalar, the W children at once (the scalar test without AVX2).
+template <int W>
+[[gnu::always_inline]] inline ChildHits<W> intersect_children_simd(const QuantNode<W>& n, const Box3f& frame,
+                                                                   const RayPrecomp& r, float tfar,
+                                                                   DecodedBoxes<W>& boxes) {
+#if defined(__AVX2__)
+  using V = Vf<W>;
+  // decode_lower(lo, step, q) = fma(q, step, lo); decode_upper = fma(−(255 − q), step, hi).
+  auto axis = [&](float lo, float hi, const uint8_t* ql, const uint8_t* qu, V& l, V& u) {
+    const V step = V::broadcast(quant_step(lo, hi));
+    l = fmadd(V::codes(ql), step, V::broadcast(lo));
+    u = fnmadd(V::codes_below_255(qu), step, V::broadcast(hi));
+  };
+  V lx, ux, ly, uy, lz, uz;
+  axis(frame.lower.x, frame.upper.x, n.lower_x, n.upper_x, lx, ux);
+  axis(frame.lower.y, frame.upper.y, n.lower_y, n.upper_y, ly, uy);
+  axis(frame.lower.z, frame.upper.z, n.lower_z, n.upper_z, lz, uz);
+  return detail::decoded_boxes_hits<W>(r, tfar, lx, ux, ly, uy, lz, uz, n.child, boxes);
+#else
+  return intersect_children_scalar(n, frame, r, tfar, boxes);
+#endif
+}
+
+/// intersect_children_scalar, the W children at once (the scalar test without AVX2).
+template <int W>
+[[gnu::always_inline]] inline ChildHits<W> intersect_children_simd(const FramedQuantNode<W>& n, const RayPrecomp& r,
+                                                                   float tfar, DecodedBoxes<W>& boxes) {
+#if defined(__AVX2__)
+  using V = Vf<W>;
+  // decode_framed(start, step, q) = fma(q, step, start), lower and upper alike.
+  auto decode = [&](const uint8_t* codes, int a) {
+    return fmadd(V::codes(codes), V::broadcast(n.step[a]), V::broadcast(n.start[a]));
+  };
+  const QuantNode<W>& q = n.q;
+  const V lx = decode(q.lower_x, 0), ux = decode(q.upper_x, 0), ly = decode(q.lower_y, 1);
+  const V uy = decode(q.upper_y, 1), lz = decode(q.lower_z, 2), uz = decode(q.upper_z, 2);
+  return detail::decoded_boxes_hits<W>(r, tfar, lx, ux, ly, uy, lz, uz, q.child, boxes);
+#else
+  return intersect_children_scalar(n, r, tfar, boxes);
+#endif
 }
 
 }  // namespace hb
