@@ -154,6 +154,9 @@ def explanations(main: dict, a: Ablations | None, sizes: Results | None, out_dir
         parts = []
         for m in a.res.models:
             base = a.cells[(BASELINE, s.id, m)]
+            if base.verdict == paper.CANNOT:
+                parts.append(f"{m}: cannot be judged here ({base.note})")
+                continue
             fl = a.flips(s.id, m)
             what = "; ".join(f"`{t}` {_short(c)} ({c.verdict})" for t, c in fl) or "no ablation flips it"
             parts.append(f"{m}: baseline {_short(base)} ({base.verdict}) → {what}")

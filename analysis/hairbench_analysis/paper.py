@@ -361,14 +361,16 @@ def markdown(runs: list[claims.Run], table: dict, out_dir: Path, explanations: l
               "styles (real grooms) against the range over the paper's three models (where that range lies on both sides of 1, only a value inside it holds). Equal memory is read "
               "from builds fitted to a budget when the sweep has them (fit_memory_of), else interpolated, as "
               "table1 does; each cell says which.", "",
-              "| id | § | statement | paper | " + " | ".join(names) + " | verdict |",
+              "| id | § | statement | paper | " + " | ".join(names) + " | verdict (the worst model's) |",
               "|---" * (5 + len(names)) + "|"]
     for s in STATEMENTS:
         cells = table[s.id]
         texts = [_cell_text(cells[(i, m)], r.res.style(m)) for i, r in enumerate(runs) for m in r.res.models]
         verdict = overall([c.verdict for c in cells.values()])
+        judged = [c.verdict for c in cells.values() if c.verdict != CANNOT]
+        tally = f" (holds on {judged.count(HOLDS)} of {len(judged)})" if judged else ""
         lines.append(f"| {s.id} | {s.section} | {s.text} | {_paper_text(s)} | " + " | ".join(texts)
-                     + f" | **{verdict}** |")
+                     + f" | **{verdict}**{tally} |")
     lines += [""] + list(explanations)
     lines += ["## Figures", ""]
     for r in runs:
