@@ -90,11 +90,15 @@ def evaluate(res: Results, threads: int | None = None) -> Ablations:
 
 def same_trees(res: Results, tag: str) -> bool:
     """Whether every build of the tag has the bvh_hash of the untagged variant's at its θ."""
-    keys = ["model", "variant", "theta"]
-    plain, tagged = with_tag(res, None).runs, with_tag(res, tag).runs
-    tagged = tagged[res.runs.loc[tagged.index, "variant"].str.contains(SEP, regex=False)]
-    if "bvh_hash" not in res.runs or tagged.empty:
+    if "bvh_hash" not in res.runs:
         return False
+    keys = ["model", "variant", "theta"]
+    v = res.runs["variant"]
+    tagged = res.runs[v.str.endswith(SEP + tag)].copy()
+    if tagged.empty:
+        return False
+    tagged["variant"] = tagged["variant"].str.rsplit(SEP, n=1).str[0]
+    plain = res.runs[~v.str.contains(SEP, regex=False)]
     m = tagged[keys + ["bvh_hash"]].merge(plain[keys + ["bvh_hash"]], on=keys, suffixes=("", "_plain"))
     return len(m) > 0 and bool((m["bvh_hash"] == m["bvh_hash_plain"]).all())
 
