@@ -1,23 +1,28 @@
-"""The performance targets of issue #7 on a run of configs/bench.json, PASS / FAIL with ratios.
+"""The performance targets of issue #27 (and #7's Woop(B) floor) on runs of configs/bench.json.
 
-1. Quant(Bθ) at its best θ reaches >= 1.3x embree's MRPS on curly and fur, both ray kinds, with
-   mem_total no larger than embree's (the best θ among those that satisfy the memory bound; where
-   the sweep fitted Quant(Bθ) builds to embree's memory, fit_memory_of: embree, only those).
-2. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind.
-   In 1 and 2 every row of the variant counts, whatever its label: a run may hold it at several
-   leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
-   nodes (option width = 8), our extensions of the paper's layout, and the best configuration is
-   named with its leaf size, leaf layout and width.
-3. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
+1. Speed at no more memory: Quant(Bθ) at its best θ and configuration reaches >= 1.3x embree's
+   MRPS on every model, both ray kinds, with mem_total no larger than embree's (where the sweep
+   fitted Quant(Bθ) builds to embree's memory, fit_memory_of: embree, only those).
+2. Memory at no less speed: on every model one configuration of ours (any variant, θ, leaf and
+   width) within 0.7x embree's mem_total matches embree's MRPS (>= 1.0x) on both ray kinds.
+3. The mechanism: L2 misses per ray at or below embree's on the curly and fur models'
+   incoherent rays, from callgrind (scripts/count-instructions over the rows targets 1 and 2
+   chose, written by scripts/bench as cache.csv), with instructions per ray beside them.
+4. Quant(Bθ) built at the smallest θ of each model costs <= 1.5x embree's build seconds per
    primitive (build_s + prim_gen_s + compress_s over `segments`; embree's over its curves) at the
    same threads, and its build's peak memory (build_peak_mem) is < 3x the finished mem_total.
    Over several rounds, the median of the rounds' own ratios (each round builds both once).
-4. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
+5. The most threads in the run trace >= 1.8x faster than one thread, for every variant (every
    model, θ and ray kind): reported as the smallest ratio per variant, each ratio the median of
    the pass-by-pass ratios (repetition i at each thread count, timed one after the other).
+6. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind (issue #7).
+   In 1, 2 and 6 every row of a variant counts, whatever its label: a run may hold it at several
+   leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
+   nodes (option width = 8), our extensions of the paper's layout, and the best configuration is
+   named with its leaf size, leaf layout and width.
 
 All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
-embree beside every variant (config key paired_with: embree), the ratios of 1 and 2 are the
+embree beside every variant (config key paired_with: embree), the ratios of 1, 2 and 6 are the
 medians of the pass-by-pass ratios to embree's pass beside each, and the best configuration is
 chosen by them. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose
 and embree's, with their counters per ray (per_ray).
@@ -31,6 +36,8 @@ import pandas as pd
 from .results import EMBREE, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds
 
 QUANT_OVER_EMBREE = 1.3
+MEMORY_SHARE = 0.7
+SPEED_AT_LESS_MEMORY = 1.0
 WOOP_OVER_EMBREE = 0.8
 BUILD_PER_PRIM = 1.5
 BUILD_PEAK = 3.0
@@ -126,7 +133,7 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
     return out
 
 
-def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+def woop_target(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
     out = []
     for m in models:
         for kind in RAY_KINDS:
@@ -141,18 +148,70 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
     return out
 
 
+CONFIGURATION = ["variant", "theta", "fit_memory_of"]
+
+
+def _best_small(runs_t: pd.DataFrame, m: str, e: dict) -> tuple[pd.Series, dict] | None:
+    """Target 2's choice on model m: among our configurations (variant label, θ, fit) within
+    MEMORY_SHARE of embree's memory, the one whose worse ray kind is fastest against embree;
+    its row per ray kind with (ratio, how) per kind. None when none fits, or none has both kinds."""
+    budget = MEMORY_SHARE * e[RAY_KINDS[0]]["mem_total"]
+    ours = runs_t[(runs_t["model"] == m) & (runs_t["base_variant"] != EMBREE) & (runs_t["mem_total"] <= budget)]
+    best = None
+    for _, g in ours.groupby(CONFIGURATION, dropna=False, sort=False):
+        rows = {kind: g[g["ray_kind"] == kind] for kind in RAY_KINDS}
+        if any(r.empty for r in rows.values()):
+            continue
+        ratios = {kind: _over_embree(rows[kind].iloc[0], e[kind]) for kind in RAY_KINDS}
+        worst = min(r for r, _ in ratios.values())
+        if best is None or worst > best[0]:
+            best = (worst, rows[RAY_KINDS[0]].iloc[0], {k: (rows[k].iloc[0], *ratios[k]) for k in RAY_KINDS})
+    return None if best is None else (best[1], best[2])
+
+
+def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    """Memory at no less speed: one configuration per model for both ray kinds."""
+    out = []
+    for m in models:
+        try:
+            e = {kind: _mrps(runs_t, m, EMBREE, kind).iloc[0] for kind in RAY_KINDS}
+        except Missing as err:
+            out.append((None, f"{m}: {err}"))
+            continue
+        budget = MEMORY_SHARE * e[RAY_KINDS[0]]["mem_total"]
+        best = _best_small(runs_t, m, e)
+        if best is None:
+            out.append((False, f"{m}: no configuration of ours within {MEMORY_SHARE}x embree's memory "
+                               f"({budget / 1e6:.2f} MB)"))
+            continue
+        row, per_kind = best
+        share = row["mem_total"] / e[RAY_KINDS[0]]["mem_total"]
+        kinds = ", ".join(f"{kind} {r['mrps']:.2f} MRPS vs {how}: {_times(x, SPEED_AT_LESS_MEMORY)}"
+                          for kind, (r, x, how) in per_kind.items())
+        ok = all(x >= SPEED_AT_LESS_MEMORY for _, x, _ in per_kind.values())
+        out.append((ok, f"{m}: {_name(row)}{_theta(row)} {row['mem_total'] / 1e6:.2f} MB = {share:.2f}x embree's "
+                        f"{e[RAY_KINDS[0]]['mem_total'] / 1e6:.2f} MB; {kinds} (target ≥ {SPEED_AT_LESS_MEMORY}x "
+                        f"on both in ≤ {MEMORY_SHARE}x the memory)"))
+    return out
+
+
 PER_RAY = [("AABB", "visits_aabb"), ("quant.", "visits_quant"), ("OBB", "visits_obb"), ("leaves", "visits_leaf"),
            ("segments reached", "segment_tests"), ("curves loaded", "segment_loads"), ("pieces", "piece_tests")]
 
 
 def _chosen(runs_t: pd.DataFrame, m: str, kind: str):
-    """Embree's row and the (title, (row, ratio, how)) targets 2 and 1 chose on model m and ray
-    kind (Quant(Bθ)'s choice None when no θ fits), or None without embree's or Woop(B)'s rows."""
+    """Embree's row and the (title, (row, ratio, how)) targets 1 and 2 chose on model m and ray
+    kind (each None when nothing fits), or None without embree's rows."""
     try:
-        e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-        return e, [("Woop(B)", _best_woop(runs_t, m, kind, e)), ("Quant(Bθ)", _best_quant(runs_t, m, kind, e))]
+        e = {k: _mrps(runs_t, m, EMBREE, k).iloc[0] for k in RAY_KINDS}
     except Missing:
         return None
+    try:
+        speed = _best_quant(runs_t, m, kind, e[kind])
+    except Missing:
+        speed = None
+    small = _best_small(runs_t, m, e)
+    return e[kind], [("1. speed", speed), (f"2. memory ≤ {MEMORY_SHARE}x", small and small[1][kind])]
 
 
 def _theta(row: pd.Series) -> str:
@@ -250,7 +309,7 @@ def _pick_builds(b: pd.DataFrame, m: str) -> tuple[pd.Series, pd.Series] | None:
     return q.loc[q["theta"].idxmin()], e.iloc[0]
 
 
-def target3(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
+def build_target(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
     """Each round builds every structure once. With several rounds (`reps` carries `round`), the
     ratio is the median of the rounds' own ratios, each of two builds timed in one sweep, so a
     slow spell of the machine during one round's build of one of them decides less; the
@@ -295,7 +354,7 @@ def _scaling(rows: pd.DataFrame, most: int, keys: list[str]) -> pd.DataFrame:
     return (many / one).dropna().reset_index(name="ratio")
 
 
-def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
+def scaling_target(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
     """Given the repetitions (`reps`, as report() does), each row's ratio is the median of the
     pass-by-pass ratios: the sweep times repetition i at every thread count one after the other,
     so pass i at the most threads and pass i at one thread ran seconds apart, and a drift of the
@@ -334,21 +393,75 @@ def target4(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[
     return out
 
 
-def report(res: Results) -> str:
+CACHE = [("instructions", "instructions", "{:,.0f}"), ("branch misses", "branch_misses", "{:.1f}"),
+         ("L1d misses", "l1d_misses", "{:.1f}"), ("L2 misses", "l2_misses", "{:.1f}")]
+
+
+def _cache_row(cache: pd.DataFrame, m: str, kind: str, variant: str, theta) -> pd.Series | None:
+    sel = cache[(cache["model"] == m) & (cache["ray_kind"] == kind) & (cache["variant"] == variant)]
+    sel = sel[sel["theta"].isna()] if pd.isna(theta) else sel[(sel["theta"] - theta).abs() <= 1e-6 * abs(theta)]
+    return None if sel.empty else sel.iloc[0]
+
+
+def target3(runs_t: pd.DataFrame, cache: pd.DataFrame | None, models: list[str]) -> list[tuple[bool | None, str]]:
+    """Per model in cache.csv, incoherent rays: the L2 misses per ray of the row target 1 chose
+    against embree's, instructions beside them."""
+    if cache is None:
+        return [(None, "no cache.csv beside bench.md: scripts/bench writes it (scripts/count-instructions "
+                       "over each configuration)")]
+    out = []
+    kind = "incoherent"
+    for m in [m for m in models if m in set(cache["model"])]:
+        e = _cache_row(cache, m, kind, EMBREE, float("nan"))
+        try:
+            chosen = _best_quant(runs_t, m, kind, _mrps(runs_t, m, EMBREE, kind).iloc[0])
+        except Missing as err:
+            out.append((None, f"{m} {kind}: {err}"))
+            continue
+        c = None if chosen is None else _cache_row(cache, m, kind, chosen[0]["variant"], chosen[0]["theta"])
+        if e is None or c is None:
+            out.append((None, f"{m} {kind}: cache.csv lacks embree's row or target 1's choice"))
+            continue
+        q = chosen[0]
+        out.append((c["l2_misses"] <= e["l2_misses"],
+                    f"{m} {kind}: {_name(q)}{_theta(q)} {c['l2_misses']:.1f} L2 misses per ray vs embree "
+                    f"{e['l2_misses']:.1f}: {c['l2_misses'] / e['l2_misses']:.2f}x (target ≤ 1x); instructions "
+                    f"{c['instructions']:,.0f} vs {e['instructions']:,.0f}"))
+    return out
+
+
+def cache_table(cache: pd.DataFrame) -> list[str]:
+    """Every row of cache.csv: callgrind's figures per ray of one timed pass on one thread."""
+    lines = ["| model, rays | configuration | rays | " + " | ".join(n for n, _, _ in CACHE) + " |",
+             "|---|---|---:|" + "---:|" * len(CACHE)]
+    where = None
+    for _, r in cache.iterrows():
+        at = f"{r['model']} {r['ray_kind']}"
+        theta = "" if pd.isna(r["theta"]) else f" θ={r['theta']:g}"
+        lines.append(f"| {at if at != where else ''} | {r['variant']}{theta} | {int(r['rays']):,} | "
+                     + " | ".join(f.format(r[c]) for _, c, f in CACHE) + " |")
+        where = at
+    return lines
+
+
+def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     runs_t, threads = at_threads(res.runs)
-    styled = res.models_with_style("curly") + res.models_with_style("fur")
     sections = [
-        (f"1. Quant(Bθ) ≥ {QUANT_OVER_EMBREE}x embree at no more memory (curly, fur; {threads} threads)",
-         target1(runs_t, styled)),
-        (f"2. Woop(B) ≥ {WOOP_OVER_EMBREE}x embree ({threads} threads)", target2(runs_t, res.models)),
-        (f"3. Quant(Bθ) build ≤ {BUILD_PER_PRIM}x embree per primitive, peak < {BUILD_PEAK}x the structure",
-         target3(res.runs, res.models, res.reps)),
-        (f"4. thread scaling ≥ {SCALING}x", target4(res.runs, res.reps)),
+        (f"1. Speed at no more memory: Quant(Bθ) ≥ {QUANT_OVER_EMBREE}x embree within its memory "
+         f"({threads} threads)", target1(runs_t, res.models)),
+        (f"2. Memory at no less speed: ≥ {SPEED_AT_LESS_MEMORY}x embree on both ray kinds in ≤ {MEMORY_SHARE}x "
+         f"its memory ({threads} threads)", target2(runs_t, res.models)),
+        ("3. The mechanism: L2 misses per ray ≤ embree's, incoherent rays (callgrind, one thread)",
+         target3(runs_t, cache, res.models)),
+        (f"4. Quant(Bθ) build ≤ {BUILD_PER_PRIM}x embree per primitive, peak < {BUILD_PEAK}x the structure",
+         build_target(res.runs, res.models, res.reps)),
+        (f"5. thread scaling ≥ {SCALING}x", scaling_target(res.runs, res.reps)),
+        (f"6. Woop(B) ≥ {WOOP_OVER_EMBREE}x embree ({threads} threads)", woop_target(runs_t, res.models)),
     ]
     rounds = res.meta.get("rounds")
     where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \
             f"repetitions; ratios as each target says)" if isinstance(rounds, list) else str(res.dir)
-    lines = [f"# Performance targets (issue #7) on {where}", ""]
+    lines = [f"# Performance targets (issue #27) on {where}", ""]
     for title, checks in sections:
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
@@ -362,11 +475,24 @@ def report(res: Results) -> str:
               "From the build statistics: inner nodes by type, leaves, primitives (segments, or curves) per "
               "leaf, and memory without the curves beside the curves'.", ""]
     lines += structure(runs_t, res.models) + [""]
+    if cache is not None:
+        lines += ["## Per ray in the caches: callgrind", "",
+                  "`scripts/count-instructions` on one thread, one timed pass, simulated caches of this "
+                  "machine's sizes (the L1d and L2 sizes in cache.csv), every configuration at its θ in the "
+                  "first round; the ray sets are smaller than the sweep's (cache.csv's `rays`).", ""]
+        lines += cache_table(cache) + [""]
     return "\n".join(lines)
 
 
-def run(res: Results, out: Path) -> list[Path]:
-    text = report(res)
+def load_cache(path: Path | None) -> pd.DataFrame | None:
+    """cache.csv as scripts/bench writes it, or None where there is none."""
+    if path is None or not path.exists():
+        return None
+    return pd.read_csv(path)
+
+
+def run(res: Results, out: Path, cache: Path | None = None) -> list[Path]:
+    text = report(res, load_cache(cache if cache is not None else out / "cache.csv"))
     print(text)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "bench.md"

@@ -17,7 +17,7 @@ COMMANDS = {
     "table1": "equal memory / equal performance (table1.csv, .md, .tex), the paper's Table 1",
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
-    "bench": "issue #7's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
+    "bench": "issue #27's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
     "paper": "the paper's quantitative statements against one or more runs, one Markdown report with "
              "the figures (--out FILE.md; not in all); with --ablations, which switch explains each that "
              "does not hold",
@@ -32,7 +32,7 @@ def parser() -> argparse.ArgumentParser:
                                             "(RESULTS_DIR/results.csv and meta.json).")
     # Options a command lacks read as their defaults.
     p.set_defaults(threads=None, variant=QUANT_BT, model=None, budget_mb=None, target_mrps=None, models=None,
-                   x="theta")
+                   x="theta", cache=None)
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help in COMMANDS.items():
         s = sub.add_parser(name, help=help, description=help)
@@ -55,6 +55,11 @@ def parser() -> argparse.ArgumentParser:
                                 "§4.1's linear build time on one model")
         elif name == "ablations":
             s.add_argument("--out", type=Path, metavar="FILE.md", help="default RESULTS_DIR/ablations.md")
+        elif name == "bench":
+            s.add_argument("--out", type=Path, metavar="DIR", help="where bench.md goes (default RESULTS_DIR/figures)")
+            s.add_argument("--cache", type=Path, metavar="FILE.csv",
+                           help="callgrind's figures per ray (scripts/bench writes them; default DIR/cache.csv "
+                                "where it exists)")
         elif name == "table1":
             s.add_argument("--out", type=Path, metavar="FILE.csv", help="the CSV; .md and .tex are written "
                            "beside it (default RESULTS_DIR/figures/table1.csv)")
@@ -92,7 +97,7 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
                                      args.models),
         "build-time": lambda: build_time.run(res, out),
         "claims": lambda: claims.run(res, out, args.threads),
-        "bench": lambda: bench.run(res, out),
+        "bench": lambda: bench.run(res, out, args.cache),
         "ablations": lambda: ablations.run(res.dir, args.out, args.threads),
     }
 

@@ -1,4 +1,4 @@
-"""The bench summary (issue #7's targets) on synthetic results with known ratios."""
+"""The bench summary (issue #27's targets) on synthetic results with known ratios."""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -14,8 +14,8 @@ def test_targets_on_known_ratios(tmp_path):
     # quant-bt within embree's 90 MB: θ 0.08 (58 MB) and 0.06 (78 MB); the best is 0.06 at 21 − 6 = 15 MRPS.
     assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS (90.00 MB): 1.25x" in text
     assert "## FAIL: 1." in text
-    assert "woop-b 9.00 MRPS vs embree 12.00 MRPS: 0.75x" in text and "## FAIL: 2." in text
-    assert "## PASS: 4." in text and "smallest 2.00x" in text  # one thread is half of two
+    assert "woop-b 9.00 MRPS vs embree 12.00 MRPS: 0.75x" in text and "## FAIL: 6." in text
+    assert "## PASS: 5." in text and "smallest 2.00x" in text  # one thread is half of two
     assert "no build_peak_mem in the run" in text
 
 
@@ -43,7 +43,7 @@ def test_the_best_leaf_size_of_a_variant_counts(tmp_path):
     # θ 0.08 at leaf size 1 is 58 x 1.2 = 69.6 MB, within embree's 90 MB; 0.06 is 93.6 MB, not.
     assert "curly-t coherent: quant-bt-1 (leaf size 1) θ=0.08" in text, text
     assert "woop-b-1 (leaf size 1) 18.00 MRPS vs embree 12.00 MRPS: 1.50x" in text
-    assert "## PASS: 2." in text
+    assert "## PASS: 6." in text
 
 
 def test_boxed_leaves_are_named_as_such(tmp_path):
@@ -97,7 +97,7 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     rows.to_csv(run / "results.csv", index=False)
     text = bench.report(load(run))
     assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text and ": 0.85x (target 0.8x)" in text, text
-    assert "## PASS: 2." in text
+    assert "## PASS: 6." in text
     assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
 
     # Paired with another variant, a row's ratio to embree is the ratio of the rows' medians
@@ -167,7 +167,7 @@ def test_thread_scaling_is_taken_pass_by_pass(tmp_path):
     res = load(run)
     text = bench.report(res)
     assert "woop-b: 2 threads / 1 thread (pass by pass), smallest 2.00x" in text, text
-    by_rows = bench.target4(res.runs)
+    by_rows = bench.scaling_target(res.runs)
     line = next(t for _, t in by_rows if t.startswith("woop-b:"))
     assert "(rows' medians)" in line and "smallest 1.70x" in line, line
 
@@ -188,7 +188,7 @@ def test_build_ratio_over_rounds_is_the_median_of_each_rounds_own(tmp_path):
             rows.loc[rows["variant"] == slow, col] *= 2
         rows.to_csv(d / "results.csv", index=False)
     res = load_rounds(dirs)
-    line = next(t for _, t in bench.target3(res.runs, ["curly-t"], res.reps))
+    line = next(t for _, t in bench.build_target(res.runs, ["curly-t"], res.reps))
     assert f"median of 3 rounds' ratios ({r:.2f}, {r / 2:.2f}, {r:.2f})" in line, line
     assert f"threads: {r:.2f}x" in line and abs(r / 2 - r) > 0.01
 
@@ -210,10 +210,10 @@ def test_thread_scaling_pairs_passes_across_rounds(tmp_path):
         rows.loc[woop & (rows["threads"] == 2) & (rows["rep"] == 2), "mrps"] *= 0.85
         rows.to_csv(d / "results.csv", index=False)
     res = load_rounds(dirs)
-    line = next(t for _, t in bench.target4(res.runs, res.reps) if t.startswith("woop-b:"))
+    line = next(t for _, t in bench.scaling_target(res.runs, res.reps) if t.startswith("woop-b:"))
     assert "(pass by pass), smallest 2.00x" in line, line
     assert "; rounds 2.00, 2.00)" in line, line  # each round's own median, the same drift in both
-    pooled = next(t for _, t in bench.target4(res.runs) if t.startswith("woop-b:"))
+    pooled = next(t for _, t in bench.scaling_target(res.runs) if t.startswith("woop-b:"))
     assert "(rows' medians), smallest 1.70x" in pooled, pooled
 
 
@@ -229,7 +229,7 @@ def test_thread_scaling_lists_each_rounds_median_of_the_smallest_case(tmp_path):
     rows.loc[slow, "mrps"] *= 0.7
     rows.to_csv(dirs[1] / "results.csv", index=False)
     res = load_rounds(dirs)
-    ok, line = next((ok, t) for ok, t in bench.target4(res.runs, res.reps) if t.startswith("woop-b:"))
+    ok, line = next((ok, t) for ok, t in bench.scaling_target(res.runs, res.reps) if t.startswith("woop-b:"))
     assert "; rounds 2.00, 1.40)" in line, line
     assert not ok, line  # the pooled median, 1.70x, is below 1.8
 
@@ -239,16 +239,68 @@ def test_per_ray_table_shows_the_chosen_rows_with_their_counters_per_ray(tmp_pat
     run = synthetic.write(tmp_path / "run")
     text = bench.report(load(run))
     table = text[text.index("## Per ray"):].splitlines()
-    woop = next(line for line in table if line.startswith("| curly-t coherent | Woop(B): woop-b |"))
-    cells = [c.strip() for c in woop.strip("|").split("|")]
-    assert cells[3:5] == ["9.00", "0.75x"], woop  # target 2's row and ratio
+    speed = next(line for line in table if line.startswith("| curly-t coherent | 1. speed: quant-bt θ=0.06"))
+    cells = [c.strip() for c in speed.strip("|").split("|")]
+    assert cells[3:5] == ["15.00", "1.25x"], speed  # target 1's row and ratio
     rows = pd.read_csv(run / "results.csv")
-    w = rows[(rows["model"] == "curly-t") & (rows["variant"] == "woop-b") & (rows["ray_kind"] == "coherent")].iloc[0]
-    assert cells[5:] == [f"{w[c] / w['rays']:.1f}" for _, c in bench.PER_RAY], woop
-    # The next line is target 1's Quant(Bθ) row (θ 0.06, 1.25x), then embree's.
-    i = table.index(woop)
-    assert "Quant(Bθ): quant-bt θ=0.06" in table[i + 1] and "| 1.25x |" in table[i + 1], table[i + 1]
+    q = rows[(rows["model"] == "curly-t") & (rows["variant"] == "quant-bt") & (rows["theta"] == 0.06)
+             & (rows["ray_kind"] == "coherent")].iloc[0]
+    assert cells[5:] == [f"{q[c] / q['rays']:.1f}" for _, c in bench.PER_RAY], speed
+    # The next line is target 2's row (θ 0.08 in 58 MB, 13 MRPS: 1.08x), then embree's.
+    i = table.index(speed)
+    assert "2. memory ≤ 0.7x: quant-bt θ=0.08" in table[i + 1] and "| 1.08x |" in table[i + 1], table[i + 1]
     assert table[i + 2].startswith("|  | embree | 90.0 MB | 12.00 | 1 |"), table[i + 2]
+
+
+def test_memory_target_takes_one_configuration_for_both_ray_kinds(tmp_path):
+    # Within 0.7 x 90 MB only quant-bt θ 0.08 (58 MB): 13 / 12 coherent, 6.5 / 5 incoherent.
+    text = bench.report(load(synthetic.write(tmp_path / "run")))
+    assert ("curly-t: quant-bt θ=0.08 58.00 MB = 0.64x embree's 90.00 MB; coherent 13.00 MRPS vs embree "
+            "12.00 MRPS: 1.08x, incoherent 6.50 MRPS vs embree 5.00 MRPS: 1.30x") in text, text
+    assert "## PASS: 2." in text
+    # Slower coherent rays at that θ fail it, though incoherent rays still beat embree.
+    slow = replace(SPEC["quant-bt"], coh=Line(19, -100))
+    text = bench.report(load(synthetic.write(tmp_path / "slow", overrides={"quant-bt": slow})))
+    assert "## FAIL: 2." in text and "coherent 11.00 MRPS vs embree 12.00 MRPS: 0.92x" in text, text
+    # Larger structures: nothing fits.
+    big = replace(SPEC["quant-bt"], mem=Line(238, -1000))
+    text = bench.report(load(synthetic.write(tmp_path / "big", overrides={"quant-bt": big})))
+    assert "curly-t: no configuration of ours within 0.7x embree's memory (63.00 MB)" in text, text
+
+
+def _cache(path, l2_quant: float):
+    import pandas as pd
+    rows = [{"model": "curly-t", "ray_kind": "incoherent", "variant": v, "base_variant": v, "theta": t,
+             "rays": 1000, "instructions": i, "branch_misses": 40.0, "l1d_misses": 30.0, "l2_misses": l2,
+             "l1d_bytes": 49152, "l2_bytes": 2097152}
+            for v, t, i, l2 in [("embree", float("nan"), 5705, 11.2), ("quant-bt", 0.06, 5400, l2_quant),
+                                ("quant-bt", 0.08, 5300, 9.0)]]
+    pd.DataFrame(rows).to_csv(path, index=False)
+    return path
+
+
+def test_mechanism_judges_target_1s_row_against_embree(tmp_path):
+    res = load(synthetic.write(tmp_path / "run"))
+    assert "## CANNOT JUDGE: 3." in bench.report(res)  # no cache.csv
+    text = bench.report(res, bench.load_cache(_cache(tmp_path / "c.csv", 12.5)))
+    # Target 1 chose θ 0.06 on incoherent rays; θ 0.08's fewer misses do not count for it.
+    assert ("curly-t incoherent: quant-bt θ=0.06 12.5 L2 misses per ray vs embree 11.2: 1.12x (target ≤ 1x); "
+            "instructions 5,400 vs 5,705") in text, text
+    assert "## FAIL: 3." in text
+    assert "| curly-t incoherent | embree | 1,000 | 5,705 | 40.0 | 30.0 | 11.2 |" in text
+    assert "## PASS: 3." in bench.report(res, bench.load_cache(_cache(tmp_path / "c.csv", 11.0)))
+
+
+def test_cli_reads_the_cache_beside_bench_md(tmp_path):
+    from hairbench_analysis.cli import main
+    run = synthetic.write(tmp_path / "run")
+    out = tmp_path / "out"
+    out.mkdir()
+    _cache(out / "cache.csv", 11.0)
+    assert main(["bench", str(run), "--out", str(out)]) == 0
+    assert "## PASS: 3." in (out / "bench.md").read_text()
+    assert main(["bench", str(run), "--out", str(out), "--cache", str(_cache(tmp_path / "c.csv", 12.0))]) == 0
+    assert "## FAIL: 3." in (out / "bench.md").read_text()
 
 
 def test_structure_table_shows_the_chosen_builds_and_embrees_statistics(tmp_path):
@@ -262,7 +314,7 @@ def test_structure_table_shows_the_chosen_builds_and_embrees_statistics(tmp_path
         return [c.strip() for c in line.strip("|").split("|")]
 
     curly = next(i for i, line in enumerate(table) if line.startswith("| curly-t |"))
-    quant = next(line for line in table[curly:] if "Quant(Bθ): quant-bt θ=0.06" in line)
+    quant = next(line for line in table[curly:] if "1. speed: quant-bt θ=0.06" in line)
     q = rows[(rows["model"] == "curly-t") & (rows["variant"] == "quant-bt") & (rows["theta"] == 0.06)].iloc[0]
     c = cells(quant)
     assert c[2:7] == [f"{int(q[k]):,}" for k in ("segments", "nodes_aabb", "nodes_quant", "nodes_obb", "leaves")], quant

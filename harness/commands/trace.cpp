@@ -17,6 +17,16 @@
 #include "core/ray/ray_set.h"
 #include "harness/trace_run.h"
 
+// scripts/count-instructions runs callgrind with instrumentation off until
+// the trace (--instr-atstart=no), so the build runs several times faster
+// under it; outside valgrind the request is a few no-op instructions.
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define HB_START_INSTRUMENTATION() CALLGRIND_START_INSTRUMENTATION
+#else
+#define HB_START_INSTRUMENTATION() ((void)0)
+#endif
+
 namespace hb::cli {
 
 void add_trace(CLI::App& app) {
@@ -96,6 +106,7 @@ void add_trace(CLI::App& app) {
       if (info->uses_theta) what << " θ=" << p.theta;
       what << " over " << curves->size() << " curves";
       naming_out_of_memory(what.str(), [&] { v->build(curves, p); });
+      HB_START_INSTRUMENTATION();  // before trace_rays, whose entry turns collection on
       result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
     });
     write_hits(args->out, result.hits);

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/hair/generate.h"
+#include "harness/sweep/results_writer.h"
 #include "variants/registry.h"
 
 namespace hb {
@@ -54,6 +55,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"variants[]", "label", "string", "null", "the `variant` column (default: name); needed to run one variant twice with different options"},
       {"variants[]", "leaf_size", "integer", "null", "most primitives per BVH leaf for this variant (1-16; default: the sweep's leaf_size)"},
       {"variants[]", "fit_memory_of", "string or number", "null", "variants built per θ only: also build this variant at the finest θ whose mem_total does not exceed a budget, found by bisection with real builds (within 1 % of it, or a θ step below 1e-3 of θ): the label of a variant not built per θ (its memory on the same model, e.g. \"embree\") or a number of MB (10^6 bytes); rows as any other, with `fit_memory_of` naming the budget (the label, or e.g. `45.0MB`)"},
+      {"variants[]", "fit_memory_share", "number", "1", "with fit_memory_of naming a variant: the budget is this share of its memory, in (0, 1] (e.g. 0.7 for a structure at 70 % of Embree's); the `fit_memory_of` column then reads e.g. `0.7*embree`"},
       {"rays", "coherent", "object or null", "{}", "primary rays of the model's camera in 8×8 tiles; null = not run"},
       {"rays", "incoherent", "object or null", "{}", "one secondary ray per primary hit, uniform directions; null = not run"},
       {"rays.coherent", "width", "integer", "1024", "image width in pixels"},
@@ -311,9 +313,18 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
       if (!(*v.fit_memory_mb > 0) || !std::isfinite(*v.fit_memory_mb)) s.fail(s.at("fit_memory_of"), "a budget in MB must be > 0, got " + fit.dump());
       v.fit_memory_of = fit.dump() + "MB";
     } else {
-      v.fit_memory_of = fit.get<std::string>();  // a label: checked once every variant is read
-      if (v.fit_memory_of.empty()) s.fail(s.at("fit_memory_of"), "must not be empty");
+      v.fit_memory_label = fit.get<std::string>();  // checked once every variant is read
+      if (v.fit_memory_label.empty()) s.fail(s.at("fit_memory_of"), "must not be empty");
+      v.fit_memory_of = v.fit_memory_label;
     }
+  }
+  if (json share = s.optional("fit_memory_share"); !share.is_null()) {
+    if (v.fit_memory_label.empty())
+      s.fail(s.at("fit_memory_share"), "needs fit_memory_of naming a variant, whose memory it is a share of");
+    v.fit_memory_share = share.get<double>();
+    if (!(v.fit_memory_share > 0 && v.fit_memory_share <= 1))
+      s.fail(s.at("fit_memory_share"), "must be in (0, 1], got " + share.dump());
+    if (v.fit_memory_share != 1) v.fit_memory_of = number_text(v.fit_memory_share) + "*" + v.fit_memory_label;
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : o.default_value;
@@ -369,7 +380,8 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
   for (size_t i = 0; i < variants.size(); ++i) {
     std::string path = index_path("variants", i);
     c.variants.push_back(parse_variant(variants[i], path, source, top.as_run["variants"][i]));
-    any_theta = any_theta || find_variant(c.variants[i].name).uses_theta;
+    // A variant fitted to a memory budget finds its own θ; only the others need a list.
+    any_theta = any_theta || (find_variant(c.variants[i].name).uses_theta && c.variants[i].fit_memory_of.empty());
     for (size_t k = 0; k < i; ++k)
       if (c.variants[k].label == c.variants[i].label)
         top.fail(path, "label '" + c.variants[i].label + "' is also variants[" + std::to_string(k) +
@@ -379,16 +391,16 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
     for (size_t i = 0; i < c.models.size(); ++i)
       if (c.models[i].thetas.empty() && c.models[i].segments_per_curve.empty())
         top.fail(index_path("models", i) + ".thetas",
-                 "empty, and no \"segments_per_curve\", but the config has variants built per θ; give one of them");
+                 "empty, and no \"segments_per_curve\", but the config has variants built per θ (not fitted by fit_memory_of); give one of them");
   for (size_t i = 0; i < c.variants.size(); ++i) {
     const VariantConfig& v = c.variants[i];
-    if (v.fit_memory_of.empty() || v.fit_memory_mb) continue;
+    if (v.fit_memory_label.empty()) continue;
     std::string path = index_path("variants", i) + ".fit_memory_of";
-    auto budget = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == v.fit_memory_of; });
+    auto budget = std::find_if(c.variants.begin(), c.variants.end(), [&](const VariantConfig& x) { return x.label == v.fit_memory_label; });
     if (budget == c.variants.end())
-      top.fail(path, "'" + v.fit_memory_of + "' is not the label of a variant in this config, nor a number of MB");
+      top.fail(path, "'" + v.fit_memory_label + "' is not the label of a variant in this config, nor a number of MB");
     if (find_variant(budget->name).uses_theta)
-      top.fail(path, "'" + v.fit_memory_of + "' is built per θ, so it has no one memory per model; name a variant that is not (e.g. embree)");
+      top.fail(path, "'" + v.fit_memory_label + "' is built per θ, so it has no one memory per model; name a variant that is not (e.g. embree)");
   }
 
   Section rays(top.get("rays"), "rays", "rays", source);

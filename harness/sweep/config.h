@@ -60,6 +60,8 @@ struct VariantConfig {
   /// build fitted to a memory budget.
   std::string fit_memory_of;
   std::optional<double> fit_memory_mb;  ///< the budget when given as a number
+  std::string fit_memory_label;         ///< else the variant whose memory it is
+  double fit_memory_share = 1.0;        ///< of that memory (fit_memory_share)
 };
 
 struct RayKindConfig {

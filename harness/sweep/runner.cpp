@@ -309,16 +309,17 @@ class Runner {
   double memory_budget(const SweepJob& j, ModelRun& run) {
     const VariantConfig& vc = c_.variants[j.variant];
     if (vc.fit_memory_mb) return *vc.fit_memory_mb * 1e6;
-    if (!run.memory.count(vc.fit_memory_of))
+    const std::string& of = vc.fit_memory_label;
+    if (!run.memory.count(of))
       for (const ResultRow& r : results_.rows())
-        if (r.get("model") == c_.models[j.model].name && r.get("variant") == vc.fit_memory_of)
-          run.memory[vc.fit_memory_of] = std::stoull(r.get("mem_total"));
-    if (!run.memory.count(vc.fit_memory_of)) {
-      SweepJob budget = job_of(j.model, vc.fit_memory_of);
+        if (r.get("model") == c_.models[j.model].name && r.get("variant") == of)
+          run.memory[of] = std::stoull(r.get("mem_total"));
+    if (!run.memory.count(of)) {
+      SweepJob budget = job_of(j.model, of);
       progress_->note(c_.models[j.model].name + ": building " + budget.label(c_) + " for its memory (fit_memory_of)");
-      run.memory[vc.fit_memory_of] = build(budget, run).variant->report().memory.total();
+      run.memory[of] = build(budget, run).variant->report().memory.total();
     }
-    return double(run.memory.at(vc.fit_memory_of));
+    return vc.fit_memory_share * double(run.memory.at(of));
   }
 
   /// The finest θ whose build's mem_total fits the budget: bisection over θ

@@ -125,6 +125,14 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
        "variants[1].fit_memory_of: a budget in MB must be > 0"},
       {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", true}}; },
        "variants[1].fit_memory_of: expected string or number"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", 45.0}, {"fit_memory_share", 0.5}}; },
+       "variants[1].fit_memory_share: needs fit_memory_of naming a variant"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_share", 0.5}}; },
+       "variants[1].fit_memory_share: needs fit_memory_of naming a variant"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree"}, {"fit_memory_share", 1.5}}; },
+       "variants[1].fit_memory_share: must be in (0, 1], got 1.5"},
+      {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree"}, {"fit_memory_share", "half"}}; },
+       "variants[1].fit_memory_share: expected number"},
       {[](json& j) { j["models"][0]["up_axis"] = "x"; }, "models[0].up_axis: unknown up axis 'x'; known: y, z"},
       {[](json& j) { j["models"][0]["front"] = "z"; }, "models[0].front: unknown side 'z'"},
       {[](json& j) { j["models"][0]["front"] = "-y"; }, "models[0].front: '-y' is along up_axis"},
@@ -236,6 +244,18 @@ TEST(SweepConfig, NewKeysLeftOutLeaveAsRunAsBefore) {
   EXPECT_EQ(c.variants[1].fit_memory_of, "embree");
   EXPECT_EQ(c.variants[3].fit_memory_of, "45.0MB");
   EXPECT_EQ(c.variants[3].fit_memory_mb, 45.0);
+  j["variants"].push_back({{"name", "quant-bt"}, {"label", "quant-70"}, {"fit_memory_of", "embree"}, {"fit_memory_share", 0.7}});
+  c = parse_sweep_config(j, "/cfg/test.json");
+  EXPECT_EQ(c.variants[4].fit_memory_of, "0.7*embree");
+  EXPECT_EQ(c.variants[4].fit_memory_label, "embree");
+  EXPECT_EQ(c.variants[4].fit_memory_share, 0.7);
+  // Where every variant built per θ is fitted, a model needs no θ of its own.
+  json fitted = minimal();
+  fitted["models"][0].erase("thetas");
+  fitted["variants"][1] = {{"name", "quant-bt"}, {"fit_memory_of", "embree"}};
+  const std::vector<SweepJob> plan = plan_sweep(parse_sweep_config(fitted, "/cfg/test.json"));
+  EXPECT_EQ(std::count_if(plan.begin(), plan.end(), [](const SweepJob& j) { return j.model == 0; }), 3)
+      << "aabb-b, embree, and quant-bt fitted";
   EXPECT_EQ(parse_sweep_config(c.as_run, "/cfg/test.json").as_run, c.as_run);
 }
 

@@ -253,13 +253,14 @@ TEST(Sweep, SegmentsPerCurveAndFitMemoryOfFindTheirTheta) {
   j["models"][0]["segments_per_curve"] = {1.5, 3};
   j["variants"] = {"woop-b",
                    {{"name", "quant-bt"}, {"fit_memory_of", "woop-b"}},
-                   {{"name", "quant-bt"}, {"label", "quant-all"}, {"fit_memory_of", 1e6}}};
+                   {{"name", "quant-bt"}, {"label", "quant-all"}, {"fit_memory_of", 1e6}},
+                   {{"name", "quant-bt"}, {"label", "quant-share"}, {"fit_memory_of", "woop-b"}, {"fit_memory_share", 0.9}}};
   j["threads"] = {1};
   j["repetitions"] = 1;
   SweepConfig c = parse_sweep_config(j, dir.str() + "/tiny.json");
   run_sweep(c, {.out_dir = dir.str()});
   const std::vector<ResultRow> rows = rows_of(dir.path);
-  ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2);  // woop-b, 2 × (quant-bt, quant-all), 2 fits; 2 ray kinds
+  ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2);  // woop-b, 3 × (2 counts, 1 fit); 2 ray kinds
   const std::vector<Curve> curves = catmull_rom_curves(generate_hair(HairStyle::curly, 40, 2));
   const SegmentCounter counter(curves);
   uint64_t budget = 0;
@@ -267,6 +268,7 @@ TEST(Sweep, SegmentsPerCurveAndFitMemoryOfFindTheirTheta) {
     if (r.get("variant") == "woop-b") budget = std::stoull(r.get("mem_total"));
   ASSERT_GT(budget, 0u);
   std::set<std::string> fits;
+  uint64_t full_fit_segments = 0, share_fit_segments = 0;
   for (const ResultRow& r : rows) {
     SCOPED_TRACE(build_key(r) + " " + r.get("ray_kind"));
     const std::string target = r.get("segments_per_curve"), fit = r.get("fit_memory_of");
@@ -285,12 +287,17 @@ TEST(Sweep, SegmentsPerCurveAndFitMemoryOfFindTheirTheta) {
     if (fit == "woop-b") {
       EXPECT_LE(std::stoull(r.get("mem_total")), budget);
       EXPECT_GT(std::stoull(r.get("segments")), curves.size()) << "quant-bt fits woop-b's memory with some subdivision";
+      full_fit_segments = std::stoull(r.get("segments"));
+    } else if (fit == "0.9*woop-b") {
+      EXPECT_LE(double(std::stoull(r.get("mem_total"))), 0.9 * double(budget));
+      share_fit_segments = std::stoull(r.get("segments"));
     } else {
       EXPECT_EQ(fit, "1000000.0MB");
       EXPECT_EQ(std::stoull(r.get("segments")), counter.finest_count()) << "a budget every θ meets: the finest";
     }
   }
-  EXPECT_EQ(fits, (std::set<std::string>{"quant-bt woop-b", "quant-all 1000000.0MB"}));
+  EXPECT_EQ(fits, (std::set<std::string>{"quant-bt woop-b", "quant-all 1000000.0MB", "quant-share 0.9*woop-b"}));
+  EXPECT_LT(share_fit_segments, full_fit_segments) << "a smaller budget, a coarser θ";
   // Found θ resume by their targets: nothing is left to run.
   run_sweep(c, {.out_dir = dir.str(), .resume = true});
   EXPECT_EQ(rows_of(dir.path).size(), rows.size());
