@@ -2,7 +2,7 @@
 
 1. Speed at no more memory: Quant(Bθ) at its best θ and configuration reaches >= 1.3x embree's
    MRPS on every model, both ray kinds, with mem_total no larger than embree's (where the sweep
-   fitted Quant(Bθ) builds to embree's memory, fit_memory_of: embree, only those).
+   fitted Quant(Bθ) builds to embree's memory or a share of it, fit_memory_of: embree, only those).
 2. Memory at no less speed: on every model one configuration of ours (any variant, θ, leaf and
    width) within 0.7x embree's mem_total matches embree's MRPS (>= 1.0x) on both ray kinds.
 3. The mechanism: L2 misses per ray at or below embree's on the curly and fur models'
@@ -99,11 +99,13 @@ def _verdict(ok: bool | None) -> str:
 def _best_quant(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[pd.Series, float, str] | None:
     """Target 1's choice: the Quant(Bθ) row (any θ and configuration) within embree's memory with
     the best ratio to embree, or None when no θ fits. Where the sweep fitted Quant(Bθ) builds to
-    embree's memory (fit_memory_of embree), only those are chosen from: equal memory as built."""
+    embree's memory or a share of it (fit_memory_of embree, 0.7*embree), only fitted rows are
+    chosen from: memory as built, not a θ list's."""
     q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
     fits = q[q["mem_total"] <= e["mem_total"]]
-    if (fits["fit_memory_of"] == EMBREE).any():
-        fits = fits[fits["fit_memory_of"] == EMBREE]
+    fitted = fits["fit_memory_of"].fillna("").astype(str).str.endswith(EMBREE)
+    if fitted.any():
+        fits = fits[fitted]
     return None if fits.empty else _best_over_embree(fits, e)
 
 

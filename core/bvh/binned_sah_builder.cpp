@@ -39,6 +39,7 @@ class Builder {
     BuildTree tree;
     Range all{0, uint32_t(prims_.size()), ctx_.world_bounds(0, uint32_t(prims_.size())), std::nullopt, {}};
     tree.root = build(all, 0, tree);
+    std::vector<Box3f>().swap(ctx_.scratch);  // freed before tree.prims is made: the build's peak
     tree.prims.resize(prims_.size());
     for (size_t i = 0; i < prims_.size(); ++i) tree.prims[i] = prims_[i].ref;
     return tree;

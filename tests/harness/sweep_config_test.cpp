@@ -262,7 +262,11 @@ TEST(SweepConfig, NewKeysLeftOutLeaveAsRunAsBefore) {
 TEST(SweepPlan, CommittedResultsAreTheirConfigsPlan) {
   // Written before segments_per_curve and fit_memory_of were columns: they
   // still read, and their builds keep the keys of today's plan (--resume, merge).
-  for (const char* name : {"bench/round-1", "bench/round-2", "bench/round-3"}) {
+  std::vector<std::string> rounds;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(HB_SOURCE_DIR) + "/results/bench"))
+    if (e.path().filename().string().starts_with("round-")) rounds.push_back("bench/" + e.path().filename().string());
+  ASSERT_FALSE(rounds.empty()) << "results/bench holds scripts/bench's rounds";
+  for (const std::string& name : rounds) {
     const std::string dir = std::string(HB_SOURCE_DIR) + "/results/" + name;
     ASSERT_TRUE(std::filesystem::exists(dir + "/results.csv")) << dir;
     std::ifstream in(dir + "/meta.json");
