@@ -72,6 +72,14 @@ def sweeps(runs_t: pd.DataFrame, model: str) -> dict[str, pd.DataFrame]:
 
 
 def _budget_mb(runs_t: pd.DataFrame, model: str, budget: str) -> float:
+    """The MB a fit_memory_of column names: "45.0MB", a variant's label, or a share of the
+    label's memory ("0.7*embree", config key fit_memory_share)."""
+    share, star, label = budget.partition("*")
+    if star:
+        try:
+            return float(share) * _budget_mb(runs_t, model, label)
+        except ValueError:
+            pass  # a label with a star in it
     if budget.endswith("MB"):
         try:
             return float(budget[:-2])

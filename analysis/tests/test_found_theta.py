@@ -71,6 +71,12 @@ def test_a_budget_in_mb_is_its_number(tmp_path):
     assert row(table, "fur-t", "aabb-bt")["budget_mb"] == 45.0
 
 
+def test_a_share_of_a_variants_memory_is_that_share(tmp_path):
+    res = load(with_fits(tmp_path / "run", budget="0.7*embree"))
+    table, _ = table1.compute(res)
+    assert abs(row(table, "fur-t", "aabb-bt")["budget_mb"] - 0.7 * SPEC["embree"].mem(None)) < 1e-9
+
+
 def test_claims_say_the_equal_memory_was_fitted(tmp_path):
     res = load(with_fits(tmp_path / "run"))
     found, threads = claims.evaluate(res)
