@@ -8,7 +8,6 @@
 
 #include "core/error.h"
 #include "core/hair/generate.h"
-#include "harness/sweep/results_writer.h"
 #include "variants/registry.h"
 
 namespace hb {
@@ -324,7 +323,7 @@ VariantConfig parse_variant(const json& j, const std::string& path, const std::s
     v.fit_memory_share = share.get<double>();
     if (!(v.fit_memory_share > 0 && v.fit_memory_share <= 1))
       s.fail(s.at("fit_memory_share"), "must be in (0, 1], got " + share.dump());
-    if (v.fit_memory_share != 1) v.fit_memory_of = number_text(v.fit_memory_share) + "*" + v.fit_memory_label;
+    if (v.fit_memory_share != 1) v.fit_memory_of = share.dump() + "*" + v.fit_memory_label;
   }
   for (const VariantOption& o : info->options) {
     json value = obj.contains(o.key) ? obj[o.key] : o.default_value;
