@@ -33,7 +33,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .results import EMBREE, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds
+from .results import EMBREE, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, fit_budget
 
 QUANT_OVER_EMBREE = 1.3
 MEMORY_SHARE = 0.7
@@ -103,7 +103,7 @@ def _best_quant(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[
     chosen from: memory as built, not a θ list's."""
     q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
     fits = q[q["mem_total"] <= e["mem_total"]]
-    fitted = fits["fit_memory_of"].fillna("").astype(str).str.endswith(EMBREE)
+    fitted = fits["fit_memory_of"].fillna("").astype(str).map(lambda b: fit_budget(b)[1] == EMBREE)
     if fitted.any():
         fits = fits[fitted]
     return None if fits.empty else _best_over_embree(fits, e)

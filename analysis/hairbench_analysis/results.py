@@ -246,6 +246,18 @@ def without_fits(df: pd.DataFrame) -> pd.DataFrame:
     return df[df["fit_memory_of"] == ""]
 
 
+def fit_budget(text: str) -> tuple[float, str]:
+    """A fit_memory_of column's budget as (share, what): "0.7*embree" (config key
+    fit_memory_share) is (0.7, "embree"); a label or "45.0MB" alone is (1.0, itself)."""
+    share, star, what = text.partition("*")
+    if star:
+        try:
+            return float(share), what
+        except ValueError:
+            pass  # a label with a star in it
+    return 1.0, text
+
+
 def fitted(runs_t: pd.DataFrame, model: str, variant: str) -> pd.DataFrame:
     """The variant's builds fitted to a memory budget (fit_memory_of), one row per budget: budget
     (the column's text), theta, mem_mb and the MRPS of each ray kind as a column; empty if none."""

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from . import style
-from .results import BT_TRIO, EMBREE, Missing, Results, ResultsError, at_threads, fitted, per_theta, skipped
+from .results import BT_TRIO, EMBREE, Missing, Results, ResultsError, at_threads, fit_budget, fitted, per_theta, skipped
 
 COLUMNS = ["model", "variant", "budget_mb", "coh_mrps", "incoh_mrps", "target_mrps", "mem_mb",
            "theta_lo", "theta_hi", "perf_theta_lo", "perf_theta_hi", "equal_memory"]
@@ -74,12 +74,9 @@ def sweeps(runs_t: pd.DataFrame, model: str) -> dict[str, pd.DataFrame]:
 def _budget_mb(runs_t: pd.DataFrame, model: str, budget: str) -> float:
     """The MB a fit_memory_of column names: "45.0MB", a variant's label, or a share of the
     label's memory ("0.7*embree", config key fit_memory_share)."""
-    share, star, label = budget.partition("*")
-    if star:
-        try:
-            return float(share) * _budget_mb(runs_t, model, label)
-        except ValueError:
-            pass  # a label with a star in it
+    share, budget = fit_budget(budget)
+    if share != 1.0:
+        return share * _budget_mb(runs_t, model, budget)
     if budget.endswith("MB"):
         try:
             return float(budget[:-2])
