@@ -206,6 +206,7 @@ class Builder {
 
     BuildNode node;
     node.child_count = uint8_t(ranges.size());
+    node.first = uint32_t(tree.children.grow_by(ranges.size()) - tree.children.begin());
     std::array<OrientedBox, kMaxWidth> obbs;
     if (obb_allowed) {
       // The SAH decides between AABB and OBB children for this node.
@@ -217,15 +218,17 @@ class Builder {
         cost_obb += cfg_.costs.prim * obbs[i].box.half_area() * float(ranges[i].size());
       }
       node.oriented = cost_obb < cost_aabb;
-      if (node.oriented) node.obbs = uint32_t(tree.obbs.push_back(obbs) - tree.obbs.begin());
+      if (node.oriented) {
+        node.obbs = uint32_t(tree.obbs.grow_by(obbs.begin(), obbs.begin() + ranges.size()) - tree.obbs.begin());
+      }
     }
     if (r.size() >= kParallelRange) {
       tbb::task_group tasks;
       for (size_t i = 0; i < ranges.size(); ++i)
-        tasks.run([&, i] { node.child[i] = build(ranges[i], depth + 1, tree); });
+        tasks.run([&, i] { tree.children[node.first + i] = build(ranges[i], depth + 1, tree); });
       tasks.wait();
     } else {
-      for (size_t i = 0; i < ranges.size(); ++i) node.child[i] = build(ranges[i], depth + 1, tree);
+      for (size_t i = 0; i < ranges.size(); ++i) tree.children[node.first + i] = build(ranges[i], depth + 1, tree);
     }
     out.index = uint32_t(tree.nodes.push_back(node) - tree.nodes.begin());
     return out;

@@ -7,7 +7,6 @@
 
 #include <tbb/concurrent_vector.h>
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -30,11 +29,14 @@ struct BuildChild {
   Box3f aabb;          ///< world bounds of the child's primitives
 };
 
+/// An inner node: its children are child_count consecutive entries of
+/// BuildTree::children (and, oriented, of BuildTree::obbs), so a 4-wide tree
+/// holds four per node, not kMaxWidth: the build's peak is part of its cost.
 struct BuildNode {
   bool oriented = false;  ///< children's bounds are OBBs (else AABBs)
   uint8_t child_count = 0;
-  uint32_t obbs = 0;      ///< oriented: index of the children's OBBs in BuildTree::obbs
-  BuildChild child[kMaxWidth];
+  uint32_t first = 0;     ///< index of the first child in BuildTree::children
+  uint32_t obbs = 0;      ///< oriented: index of the first child's OBB in BuildTree::obbs
 };
 
 struct BuildTree {
@@ -43,9 +45,13 @@ struct BuildTree {
   /// nodes depth first from the root. Elements never move as the list grows,
   /// so tasks append to it in place (no per-subtree lists merged and copied).
   tbb::concurrent_vector<BuildNode> nodes;
-  tbb::concurrent_vector<std::array<OrientedBox, kMaxWidth>> obbs;  ///< the OBBs of oriented nodes' children
+  tbb::concurrent_vector<BuildChild> children;  ///< every node's children, a run per node
+  tbb::concurrent_vector<OrientedBox> obbs;     ///< the OBBs of oriented nodes' children, a run per node
   std::vector<SegmentRef> prims;    ///< primitives in leaf order: a leaf is a range of this
   BuildChild root;                  ///< the whole scene as a child: an inner node or one leaf
+
+  const BuildChild& child(const BuildNode& n, int i) const { return children[n.first + i]; }
+  const OrientedBox& obb(const BuildNode& n, int i) const { return obbs[n.obbs + i]; }
 };
 
 }  // namespace hb

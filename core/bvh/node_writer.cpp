@@ -58,7 +58,7 @@ class Writer {
           node.child[i] = NodeRef{};
           continue;
         }
-        const Box3f& b = n.child[i].aabb;
+        const Box3f& b = tree_.child(n, i).aabb;
         node.lower_x[i] = encode_lower(own_box.lower.x, step.x, b.lower.x);
         node.lower_y[i] = encode_lower(own_box.lower.y, step.y, b.lower.y);
         node.lower_z[i] = encode_lower(own_box.lower.z, step.z, b.lower.z);
@@ -66,7 +66,7 @@ class Writer {
         node.upper_y[i] = encode_upper(own_box.upper.y, step.y, b.upper.y);
         node.upper_z[i] = encode_upper(own_box.upper.z, step.z, b.upper.z);
         // The child's frame is its box as traversal will decode it.
-        node.child[i] = write(n.child[i], false, decode_child_box(node, i, own_box));
+        node.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i, own_box));
       }
       bvh_.quant_nodes[id] = node;
       return NodeRef::node(NodeType::quant, id);
@@ -76,8 +76,9 @@ class Writer {
     AABBNode<W> node{};
     for (int i = 0; i < W; ++i) {
       if (i < n.child_count) {
-        node.set_box(i, n.child[i].aabb);
-        node.child[i] = write(n.child[i], false, n.child[i].aabb);
+        const BuildChild& c = tree_.child(n, i);
+        node.set_box(i, c.aabb);
+        node.child[i] = write(c, false, c.aabb);
       } else {
         node.set_box(i, Box3f{});
         node.child[i] = NodeRef{};
@@ -97,13 +98,18 @@ class Writer {
     float m[3][4];
     for (int i = 0; i < N; ++i) {
       if (i < n.child_count) {
-        obb_to_unit_box(tree_.obbs[n.obbs][i], m);
+        obb_to_unit_box(tree_.obb(n, i), m);
       } else {  // empty slot: a box no ray reaches (it is also marked empty)
         for (auto& row : m) row[0] = row[1] = row[2] = 0.0f, row[3] = 2.0f;
       }
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 4; ++k) node.m[r][k][i] = m[r][k];
-      node.child[i] = i < n.child_count ? write(n.child[i], true, n.child[i].aabb, &tree_.obbs[n.obbs][i]) : NodeRef{};
+      if (i < n.child_count) {
+        const BuildChild& c = tree_.child(n, i);
+        node.child[i] = write(c, true, c.aabb, &tree_.obb(n, i));
+      } else {
+        node.child[i] = NodeRef{};
+      }
     }
     nodes[id] = node;
     return NodeRef::node(type, id);
@@ -116,7 +122,7 @@ class Writer {
     bvh_.framed_quant_nodes.emplace_back();
     FramedQuantNode<W> node{};
     Box3f all;
-    for (int i = 0; i < n.child_count; ++i) all.extend(n.child[i].aabb);
+    for (int i = 0; i < n.child_count; ++i) all.extend(tree_.child(n, i).aabb);
     for (int a = 0; a < 3; ++a) node.start[a] = all.lower[a], node.step[a] = framed_step(all.lower[a], all.upper[a]);
     uint8_t* lower[3] = {node.q.lower_x, node.q.lower_y, node.q.lower_z};
     uint8_t* upper[3] = {node.q.upper_x, node.q.upper_y, node.q.upper_z};
@@ -127,10 +133,10 @@ class Writer {
         continue;
       }
       for (int a = 0; a < 3; ++a) {
-        lower[a][i] = encode_lower(node.start[a], node.step[a], n.child[i].aabb.lower[a]);
-        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], n.child[i].aabb.upper[a]);
+        lower[a][i] = encode_lower(node.start[a], node.step[a], tree_.child(n, i).aabb.lower[a]);
+        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], tree_.child(n, i).aabb.upper[a]);
       }
-      node.q.child[i] = write(n.child[i], false, decode_child_box(node, i));
+      node.q.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i));
     }
     bvh_.framed_quant_nodes[id] = node;
     return NodeRef::node(NodeType::quant_framed, id);
