@@ -544,12 +544,18 @@ std::string summary_table(const std::vector<ResultRow>& rows) {
     auto it = index.find(build_key(model, variant, ""));
     return it == index.end() ? nullptr : &builds[it->second];
   };
+  // Ratios to the variant the sweep times beside every other (paired_with),
+  // else to the paper's Woop(B), the reference of its figures.
+  std::string base = "woop-b";
+  for (const ResultRow& r : rows)
+    if (!r.get("paired_variant").empty()) base = r.get("paired_variant");
   std::ostringstream out;
-  out << "\n## Summary (" << max_threads << " threads; MRPS: median over repetitions; × : relative to woop-b)\n\n"
+  out << "\n## Summary (" << max_threads << " threads; MRPS: median over repetitions; × : relative to " << base
+      << ")\n\n"
       << "| model | variant | θ | primitives | memory MB | × | coherent MRPS | × | incoherent MRPS | × |\n"
       << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Build& b : builds) {
-    const Build* ref = find(b.model, "woop-b");
+    const Build* ref = find(b.model, base);
     auto ratio = [&](double v, double r) { return ref && r > 0 && std::isfinite(v) ? fixed(v / r, 2) : std::string(); };
     auto mrps = [&](const Build& x, const char* k) { return x.mrps.count(k) ? median(x.mrps.at(k)) : std::nan(""); };
     out << "| " << b.model << " | " << b.variant << " | " << b.theta << " | " << b.segments << " | "

@@ -316,6 +316,28 @@ TEST(Sweep, SegmentsPerCurveAndFitMemoryOfFindTheirTheta) {
   }
 }
 
+// The summary's ratios are to the variant timed beside every other when the
+// sweep pairs one (paired_with), else to Woop(B).
+TEST(SweepSummary, RatiosAreToThePairedVariantElseToWoopB) {
+  auto row = [](const std::string& variant, double mrps, const std::string& paired) {
+    ResultRow r;
+    for (auto [k, v] : {std::pair{"model", "m"}, {"ray_kind", "coherent"}, {"threads", "2"}, {"agree_rate", "1"}})
+      r.set(k, std::string(v));
+    r.set("variant", variant);
+    r.set("mem_total", uint64_t(1000000));
+    r.set("mrps", mrps);
+    r.set("paired_variant", paired);
+    return r;
+  };
+  const std::string paired = summary_table({row("embree", 2.0, ""), row("woop-b", 1.0, "embree"),
+                                            row("quant-bt", 3.0, "embree")});
+  EXPECT_NE(paired.find("relative to embree"), std::string::npos) << paired;
+  EXPECT_NE(paired.find("| 3.00 | 1.50 |"), std::string::npos) << paired;
+  const std::string unpaired = summary_table({row("woop-b", 1.0, ""), row("quant-bt", 3.0, "")});
+  EXPECT_NE(unpaired.find("relative to woop-b"), std::string::npos) << unpaired;
+  EXPECT_NE(unpaired.find("| 3.00 | 3.00 |"), std::string::npos) << unpaired;
+}
+
 TEST(ResultsFile, ReadsFilesWrittenBeforeTheFoundThetaColumns) {
   test::TempFile f(".csv");
   ResultRow r;
