@@ -112,18 +112,37 @@ def load_rounds(results_dirs: list[str | Path]) -> Results:
     """Several runs of one sweep config (rounds, e.g. scripts/bench) as one: every round's
     repetitions of a row count as repetitions of it, so a row's medians are over all rounds,
     and a slow spell of a shared machine during one round moves them little. The rounds must
-    hold the same rows."""
+    hold the same rows. A build whose θ each round found for a target (fit_memory_of,
+    segments_per_curve) is that build in every round, known by its target as the C++
+    build_key knows it, though the θ found may differ: Embree's memory, which a fit aims at,
+    varies by about 1 % from one of its builds to the next. Such a build's rows are pooled
+    under round 1's θ; its memory and segments are then medians over the rounds too."""
     if len(results_dirs) == 1:
         return load(results_dirs[0])
     loaded = [load(d) for d in results_dirs]
-    keys = [set(map(tuple, r.runs[RUN_KEYS].astype(str).values)) for r in loaded]
+    target = [k for k in BUILD_KEYS if k != "theta"]
+
+    def found(df: pd.DataFrame) -> pd.Series:
+        return (df["fit_memory_of"] != "") | df["segments_per_curve"].notna()
+
+    def identities(df: pd.DataFrame) -> set:
+        keys = df[RUN_KEYS].astype(str)
+        keys.loc[found(df), "theta"] = ""
+        return set(map(tuple, keys.values))
+
+    keys = [identities(r.runs) for r in loaded]
     for r, k in zip(loaded[1:], keys[1:]):
         if k != keys[0]:
             raise ResultsError(f"{r.dir}: not the rows of {loaded[0].dir} (rounds must run one config)")
+    first = loaded[0].runs[found(loaded[0].runs)]
+    first_theta = {tuple(map(str, k)): t for k, t in zip(first[target].values, first["theta"])}
     reps = []
     for i, r in enumerate(loaded):
         x = r.reps.copy()
         x["round"] = i + 1
+        if i:
+            f = found(x)
+            x.loc[f, "theta"] = [first_theta[tuple(map(str, k))] for k in x.loc[f, target].values]
         reps.append(x)
     reps = pd.concat(reps, ignore_index=True)
     # Repetitions numbered across rounds, so none repeats a (row, rep) pair.

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import pytest
+
 import synthetic
 from synthetic import SPEC, Line
 from hairbench_analysis import bench
@@ -142,12 +144,38 @@ def test_rounds_pool_their_repetitions(tmp_path):
     # Rounds of different configs are refused.
     rows = pd.read_csv(dirs[2] / "results.csv")
     rows[rows["variant"] != "woop-b"].to_csv(dirs[2] / "results.csv", index=False)
-    try:
-        load_rounds(dirs)
-    except ResultsError as e:
-        assert "rounds must run one config" in str(e)
-    else:
-        raise AssertionError("rounds with different rows were pooled")
+    with pytest.raises(ResultsError, match="rounds must run one config"):
+        load_rounds(dirs)  # rounds with different rows are not pooled
+
+
+def test_rounds_pool_a_fitted_build_whose_theta_moved(tmp_path):
+    # A fit aims at Embree's memory, which varies a little from one of its builds to the next,
+    # so each round may find another θ for the same fitted build: it is still one build, pooled
+    # under round 1's θ. A θ that moves without a target is another config, refused.
+    import pandas as pd
+    from hairbench_analysis.results import ResultsError, load_rounds
+    dirs = [synthetic.write(tmp_path / f"round-{i}", variants=("woop-b", "quant-bt", "embree")) for i in (1, 2)]
+    for i, d in enumerate(dirs):
+        rows = pd.read_csv(d / "results.csv")
+        q = rows["variant"] == "quant-bt"
+        rows = rows[~q | (rows["theta"] == 0.04)].copy()  # one fitted build per model
+        q = rows["variant"] == "quant-bt"
+        rows["fit_memory_of"] = rows["fit_memory_of"].astype(object)
+        rows.loc[q, "fit_memory_of"] = "embree"
+        rows.loc[q, "theta"] *= 1.0 + 0.01 * i  # round 2 found θ 1 % coarser
+        rows.loc[q, "mem_total"] *= 1.0 - 0.01 * i
+        rows.to_csv(d / "results.csv", index=False)
+    one = load_rounds(dirs[:1])
+    both = load_rounds(dirs)
+    qb = both.runs[both.runs["variant"] == "quant-bt"]
+    assert len(qb) == len(one.runs[one.runs["variant"] == "quant-bt"])
+    assert (qb["theta"] == 0.04).all() and (qb["reps"] == 2 * len(synthetic.REP_FACTORS)).all()
+    assert (qb["mem_total"] < one.runs.loc[one.runs["variant"] == "quant-bt", "mem_total"].values).all()
+    rows = pd.read_csv(dirs[1] / "results.csv", dtype={"fit_memory_of": object})
+    rows.loc[rows["variant"] == "quant-bt", "fit_memory_of"] = ""
+    rows.to_csv(dirs[1] / "results.csv", index=False)
+    with pytest.raises(ResultsError, match="rounds must run one config"):
+        load_rounds(dirs)  # a θ that moved without a target is another build
 
 
 def test_thread_scaling_is_taken_pass_by_pass(tmp_path):
