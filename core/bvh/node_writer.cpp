@@ -58,7 +58,8 @@ class Writer {
           node.child[i] = NodeRef{};
           continue;
         }
-        const Box3f& b = tree_.child(n, i).aabb;
+        const BuildChild& c = tree_.child(n, i);
+        const Box3f& b = c.aabb;
         node.lower_x[i] = encode_lower(own_box.lower.x, step.x, b.lower.x);
         node.lower_y[i] = encode_lower(own_box.lower.y, step.y, b.lower.y);
         node.lower_z[i] = encode_lower(own_box.lower.z, step.z, b.lower.z);
@@ -66,7 +67,7 @@ class Writer {
         node.upper_y[i] = encode_upper(own_box.upper.y, step.y, b.upper.y);
         node.upper_z[i] = encode_upper(own_box.upper.z, step.z, b.upper.z);
         // The child's frame is its box as traversal will decode it.
-        node.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i, own_box));
+        node.child[i] = write(c, false, decode_child_box(node, i, own_box));
       }
       bvh_.quant_nodes[id] = node;
       return NodeRef::node(NodeType::quant, id);
@@ -132,11 +133,12 @@ class Writer {
         node.q.child[i] = NodeRef{};
         continue;
       }
+      const BuildChild& c = tree_.child(n, i);
       for (int a = 0; a < 3; ++a) {
-        lower[a][i] = encode_lower(node.start[a], node.step[a], tree_.child(n, i).aabb.lower[a]);
-        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], tree_.child(n, i).aabb.upper[a]);
+        lower[a][i] = encode_lower(node.start[a], node.step[a], c.aabb.lower[a]);
+        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], c.aabb.upper[a]);
       }
-      node.q.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i));
+      node.q.child[i] = write(c, false, decode_child_box(node, i));
     }
     bvh_.framed_quant_nodes[id] = node;
     return NodeRef::node(NodeType::quant_framed, id);
