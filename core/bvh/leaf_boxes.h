@@ -181,13 +181,17 @@ void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentR
                       uint8_t* out);
 
 /// Bit k set when the ray enters segment k's box closer than tfar: the
-/// reference. `q` points at the leaf's 6·n codes.
-inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
+/// reference. `q` points at the leaf's 6·n codes. Where `entry` is given,
+/// entry[k] is where the ray enters box k (for every k < n; the SIMD tests
+/// write up to 16 floats).
+inline unsigned leaf_box_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
+                                     float* entry = nullptr) {
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
     auto t = [&](int c, int a) { return (float(q[c * n + k]) - l.o[a]) * l.d[a]; };
-    float entry;
-    if (detail::slab(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar, entry)) mask |= 1u << k;
+    float e;
+    if (detail::slab(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar, e)) mask |= 1u << k;
+    if (entry) entry[k] = e;
   }
   return mask;
 }
@@ -237,7 +241,8 @@ inline float row_dot(const float (&m)[3], const float (&v)[3]) {
 }  // namespace detail
 
 /// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 18·n codes.
-inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
+inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
+                                     float* entry = nullptr) {
   const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
@@ -251,8 +256,9 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
       t0[row] = std::fma(detail::obb_raw_bound(q16, row * n + k), kappa, -o) * id;
       t1[row] = std::fma(detail::obb_raw_bound(q16, (3 + row) * n + k), kappa, -o) * id;
     }
-    float entry;
-    if (detail::slab(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar, entry)) mask |= 1u << k;
+    float e;
+    if (detail::slab(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar, e)) mask |= 1u << k;
+    if (entry) entry[k] = e;
   }
   return mask;
 }
@@ -260,7 +266,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 #if defined(__AVX2__)
 /// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
 [[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
-                                                     float tfar) {
+                                                     float tfar, float* entry = nullptr) {
   const uint8_t* q16 = q + kObbRotationBytes * n;
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
@@ -289,7 +295,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
       t0[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(row)), kappa, o), id);
       t1[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(3 + row)), kappa, o), id);
     }
-    mask |= detail::slab8(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar) << k0;
+    mask |= detail::slab8(t0[0], t1[0], t0[1], t1[1], t0[2], t1[2], tnear, tfar, entry ? entry + k0 : nullptr) << k0;
   }
   return mask & ((1u << n) - 1u);
 }
@@ -297,7 +303,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 /// leaf_box_mask_scalar eight segments per step, the same operations per lane.
 /// Reads up to 7 bytes past the leaf's codes (kLeafCodePadding).
 [[gnu::always_inline]] inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
-                                                     float tfar) {
+                                                     float tfar, float* entry = nullptr) {
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
     auto t = [&](int c, int a) {
@@ -305,28 +311,31 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
       const __m256 v = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(codes));
       return _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(l.o[a])), _mm256_set1_ps(l.d[a]));
     };
-    mask |= detail::slab8(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar) << k0;
+    mask |= detail::slab8(t(0, 0), t(3, 0), t(1, 1), t(4, 1), t(2, 2), t(5, 2), tnear, tfar, entry ? entry + k0 : nullptr)
+            << k0;
   }
   return mask & ((1u << n) - 1u);
 }
 #else
-inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
-  return leaf_box_mask_scalar(q, n, l, tnear, tfar);
+inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
+                              float* entry = nullptr) {
+  return leaf_box_mask_scalar(q, n, l, tnear, tfar, entry);
 }
-inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar) {
-  return leaf_obb_mask_scalar(q, n, l, tnear, tfar);
+inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
+                              float* entry = nullptr) {
+  return leaf_obb_mask_scalar(q, n, l, tnear, tfar, entry);
 }
 #endif
 
 /// The segments of a leaf whose box the ray enters, for either kind of box.
 template <LeafLayout Leaf, bool Simd>
 [[gnu::always_inline]] inline unsigned leaf_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
-                                                 float tfar) {
+                                                 float tfar, float* entry = nullptr) {
   static_assert(Leaf != LeafLayout::refs);
   if constexpr (Leaf == LeafLayout::boxes)
-    return Simd ? leaf_box_mask(q, n, l, tnear, tfar) : leaf_box_mask_scalar(q, n, l, tnear, tfar);
+    return Simd ? leaf_box_mask(q, n, l, tnear, tfar, entry) : leaf_box_mask_scalar(q, n, l, tnear, tfar, entry);
   else
-    return Simd ? leaf_obb_mask(q, n, l, tnear, tfar) : leaf_obb_mask_scalar(q, n, l, tnear, tfar);
+    return Simd ? leaf_obb_mask(q, n, l, tnear, tfar, entry) : leaf_obb_mask_scalar(q, n, l, tnear, tfar, entry);
 }
 
 }  // namespace hb

@@ -476,6 +476,36 @@ TEST(Variants, EmbreeSahChangesOrientedBuildsOnly) {
   }
 }
 
+// Four straight hairs stacked along a ray, in one leaf, the nearest stored
+// second: a boxed leaf loads the nearest whose box the ray enters first, and
+// its hit culls the three behind it, whatever their order in the leaf.
+TEST(Variants, AHitInABoxedLeafCullsTheSegmentsBehindIt) {
+  auto curves = std::make_shared<std::vector<Curve>>();
+  for (float z : {2.0f, 0.0f, 4.0f, 6.0f}) {
+    Curve c;
+    for (int k = 0; k < 4; ++k) c.cp[k] = Vec4f({-1.0f + 2.0f * float(k) / 3.0f, 0.0f, z}, 0.05f);
+    curves->push_back(c);
+  }
+  const std::vector<Ray> rays = {{{0.1f, 0.01f, -5.0f}, {0.0f, 0.0f, 1.0f}}};
+  for (const char* leaf : {"boxes", "obbs"})
+    for (unsigned width : {4u, 8u}) {
+      VariantParams p;
+      p.leaf_size = 16;
+      p.options["leaf"] = leaf;
+      p.options["width"] = width;
+      std::unique_ptr<Variant> v = find_variant("woop-b").make();
+      v->build(curves, p);
+      std::vector<Hit> hits(1);
+      const std::optional<TraversalCounters> c = v->trace_counted(rays, hits);
+      ASSERT_TRUE(c.has_value());
+      EXPECT_EQ(hits[0].curve, 1u) << leaf << " " << width;
+      EXPECT_NEAR(hits[0].t, 5.0f, 0.05f) << leaf << " " << width;
+      EXPECT_EQ(c->visits_leaf, 1u) << leaf << " " << width << ": the hairs must share a leaf for this test";
+      EXPECT_EQ(c->segment_tests, 4u) << leaf << " " << width;
+      EXPECT_EQ(c->segment_loads, 1u) << leaf << " " << width;
+    }
+}
+
 TEST(Variants, HybridPoliciesReallyUseOrientedBoxes) {
   VariantParams p;
   p.theta = 0.015f;

@@ -117,10 +117,10 @@ template <int W>
 }
 
 /// detail::slab in eight lanes for kernels that keep raw registers (boxed
-/// leaves): the lanes that pass.
+/// leaves): the lanes that pass, and their entry distances where `entry` is given.
 [[gnu::always_inline]] inline unsigned slab8(__m256 t0x, __m256 t1x, __m256 t0y, __m256 t1y, __m256 t0z, __m256 t1z,
-                                             float tnear, float tfar) {
-  return unsigned(slab<8>({t0x}, {t1x}, {t0y}, {t1y}, {t0z}, {t1z}, tnear, tfar));
+                                             float tnear, float tfar, float* entry = nullptr) {
+  return unsigned(slab<8>({t0x}, {t1x}, {t0y}, {t1y}, {t0z}, {t1z}, tnear, tfar, entry));
 }
 #endif
 

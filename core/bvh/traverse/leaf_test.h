@@ -67,12 +67,25 @@ struct LeafTest {
     else if (largest_leaf > 4) prefetch_curves.template operator()<8>();
     else prefetch_curves.template operator()<4>();
     if constexpr (Boxes) {
-      // Only the segments whose box the ray enters.
+      // Only the segments whose box the ray enters, nearest box first, and
+      // none whose box it enters beyond the closest hit found so far (a
+      // hit in an earlier segment of the leaf culls the rest, as it culls
+      // the stack's farther entries).
       constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
       const uint8_t* codes = bvh.leaf_boxes.data() + kCodeBytes * ref.leaf_first();
-      const unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar);
-      if constexpr (Count) counters.segment_loads += unsigned(__builtin_popcount(todo));
-      for (unsigned m = todo; m; m &= m - 1) test(unsigned(__builtin_ctz(m)));
+      alignas(32) float entry[16];
+      unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
+      while (todo) {
+        unsigned k = unsigned(__builtin_ctz(todo));
+        for (unsigned m = todo & (todo - 1); m; m &= m - 1) {
+          const unsigned j = unsigned(__builtin_ctz(m));
+          if (entry[j] < entry[k]) k = j;
+        }
+        if (entry[k] > hit.t) break;
+        todo &= ~(1u << k);
+        if constexpr (Count) ++counters.segment_loads;
+        test(k);
+      }
     } else {
       if constexpr (Count) counters.segment_loads += count;
       for (unsigned k = 0; k < count; ++k) test(k);

@@ -261,10 +261,23 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
         std::memcpy(&qo[kObbRotationBytes * n + 2 * (row * n + k)], &lo, 2);
         std::memcpy(&qo[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], &hi, 2);
       }
-    ASSERT_EQ(leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar), leaf_obb_mask_scalar(qo.data(), n, lo, 0.0f, tfar))
+    // And where the ray enters each box that it enters, bit for bit (traversal
+    // tests a leaf's segments nearest first by these).
+    float e_simd[16], e_scalar[16];
+    auto same_entries = [&](unsigned mask) {
+      for (unsigned k = 0; k < n; ++k)
+        if (mask >> k & 1 && std::memcmp(&e_simd[k], &e_scalar[k], sizeof(float)) != 0) return false;
+      return true;
+    };
+    const unsigned osimd = leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar, e_simd);
+    ASSERT_EQ(osimd, leaf_obb_mask_scalar(qo.data(), n, lo, 0.0f, tfar, e_scalar))
         << "trial " << trial << ", " << n << " oriented boxes";
-    const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar);
-    ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar)) << "trial " << trial << ", " << n << " boxes";
+    ASSERT_TRUE(same_entries(osimd)) << "trial " << trial << ", " << n << " oriented boxes";
+    ASSERT_EQ(osimd, leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar)) << "the entries change nothing";
+    const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar, e_simd);
+    ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar, e_scalar))
+        << "trial " << trial << ", " << n << " boxes";
+    ASSERT_TRUE(same_entries(simd)) << "trial " << trial << ", " << n << " boxes";
     ASSERT_EQ(simd >> n, 0u) << "a lane beyond the leaf";
     taken += unsigned(__builtin_popcount(simd));
     total += n;
