@@ -149,11 +149,16 @@ const std::vector<BvhOptionRow>& option_table() {
       {{"leaf", T::string, "refs",
         "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
         "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is "
-        "loaded; obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B)",
-        {"refs", "boxes", "obbs"}},
+        "loaded; obbs: the same with an oriented box per segment (8-bit rotation, 16-bit bounds, 18 B); "
+        "axis-obbs: the same box coded by the segment's axis alone (two 12-bit octahedral coordinates, the "
+        "other rows derived from it; 16-bit bounds, 15 B)",
+        {"refs", "boxes", "obbs", "axis-obbs"}},
        false,
        [](BvhOptions& o, const json& v) {
-         o.leaf = v == "boxes" ? LeafLayout::boxes : (v == "obbs" ? LeafLayout::obbs : LeafLayout::refs);
+         o.leaf = v == "boxes"       ? LeafLayout::boxes
+                  : v == "obbs"      ? LeafLayout::obbs
+                  : v == "axis-obbs" ? LeafLayout::axis_obbs
+                                     : LeafLayout::refs;
        }},
       {{"width", T::integer, 4,
         "children per inner node: 4, the paper's (AABB 128 B, OBB 224 B, quantized 56 B), or 8, our extension "

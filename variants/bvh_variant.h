@@ -25,7 +25,7 @@ struct Composition {
 /// each option onto one field).
 struct BvhOptions {
   bool simd = true;                    ///< kernel: simd, or scalar (the reference)
-  LeafLayout leaf = LeafLayout::refs;  ///< leaf: refs, boxes or obbs
+  LeafLayout leaf = LeafLayout::refs;  ///< leaf: refs, boxes, obbs or axis-obbs
   unsigned width = 4;                  ///< width: 4 or 8
   bool framed_quant = false;           ///< quant_frame: parent (false) or own
   bool cull = true;                    ///< cull: on, or off (the paper's leaf test)

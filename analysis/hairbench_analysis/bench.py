@@ -54,11 +54,12 @@ def _mrps(runs_t: pd.DataFrame, model: str, variant: str, kind: str, by: str = "
 
 def _name(row: pd.Series) -> str:
     """The row's label, with its leaf size when it is not the plain variant, "boxed leaves" when
-    its leaves carry per-segment boxes (option leaf = boxes or obbs), "8-wide" for 8-wide
+    its leaves carry per-segment boxes (option leaf = boxes, obbs or axis-obbs), "8-wide" for 8-wide
     nodes (option width = 8) and "framed quantized nodes" for quantized nodes that keep their
     own frame (option quant_frame = own): our extensions of the paper's layout."""
     options = str(row.get("options", "")).replace(" ", "")
-    leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes"}
+    leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes",
+            '"leaf":"axis-obbs"': ", axis-coded oriented leaf boxes"}
     extension = next((name for key, name in leaf.items() if key in options), "")
     if '"width":8' in options:
         extension += ", 8-wide"

@@ -20,13 +20,24 @@ namespace hb {
 
 /// What a leaf holds beside its segment references (leaf_boxes.h): nothing
 /// (the paper's leaves), an 8-bit box per segment in the leaf's frame, or an
-/// oriented box per segment (two rows of an 8-bit rotation, 16-bit bounds).
-/// Our extensions.
-enum class LeafLayout : uint8_t { refs, boxes, obbs };
+/// oriented box per segment, its rotation coded as two rows of 8 bits
+/// (obbs) or as the segment's axis alone, two 12-bit coordinates from which
+/// the other rows follow (axis_obbs), with 16-bit bounds. Our extensions.
+enum class LeafLayout : uint8_t { refs, boxes, obbs, axis_obbs };
 /// Bytes per segment reference of a leaf layout's codes.
 inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
-  return l == LeafLayout::boxes ? 6u : (l == LeafLayout::obbs ? 18u : 0u);
+  switch (l) {
+    case LeafLayout::boxes: return 6;
+    case LeafLayout::obbs: return 18;
+    case LeafLayout::axis_obbs: return 15;
+    default: return 0;
+  }
 }
+static_assert(leaf_code_bytes(LeafLayout::boxes) == 6 && leaf_code_bytes(LeafLayout::obbs) == 18 &&
+              leaf_code_bytes(LeafLayout::axis_obbs) == 15 && leaf_code_bytes(LeafLayout::refs) == 0);
+/// Whether a leaf layout's boxes are oriented (its test takes the ray's
+/// direction in the grid, not its inverse).
+inline constexpr bool oriented_leaf(LeafLayout l) { return l == LeafLayout::obbs || l == LeafLayout::axis_obbs; }
 
 /// References past a leaf's own that traversal may read: it asks for the
 /// curves of 4, 8 or 16 references from a leaf's first, whatever the leaf's

@@ -2,12 +2,16 @@
 // leaf gets a box in the leaf's frame, the box its parent node tests for the
 // leaf (axis aligned under AABB and quantized nodes, oriented under OBB
 // nodes). A leaf visit tests all its segments' boxes at once and loads only
-// the curves whose box the ray enters. Two kinds (LeafLayout):
-//   boxes  an 8-bit axis-aligned box in the leaf's grid, 6 bytes per segment;
-//   obbs   an oriented box: the first two rows of an 8-bit rotation (the
-//          segment's own frame in the grid; the third row is their cross
-//          product) and 16-bit bounds in it, 18 bytes per segment, as Embree's
-//          curve leaves keep one per curve (curveNi.h).
+// the curves whose box the ray enters. Three kinds (LeafLayout):
+//   boxes      an 8-bit axis-aligned box in the leaf's grid, 6 bytes per segment;
+//   obbs       an oriented box: the first two rows of an 8-bit rotation (the
+//              segment's own frame in the grid; the third row is their cross
+//              product) and 16-bit bounds in it, 18 bytes per segment, as
+//              Embree's curve leaves keep one per curve (curveNi.h);
+//   axis_obbs  the same box coded by the segment's axis alone, two 12-bit
+//              coordinates on the octahedron; the other two rows follow from
+//              it in integer arithmetic (a tube's box needs no turn about its
+//              axis), 15 bytes per segment.
 //
 // The grid: a frame's unit coordinate u (0 … 1 across the parent's box) is
 // g = 251·u + 2, so codes 0 … 255 reach 2/251 beyond the box on either side.
@@ -37,6 +41,18 @@ inline constexpr float kObbRotationScale = 127.0f;
 inline constexpr float kObbBoundScale = 32.0f;
 /// Oriented boxes: the bytes of the two stored rows, before the bounds.
 inline constexpr unsigned kObbRotationBytes = 6;
+/// Axis-coded oriented boxes: the axis z = (a, b, c) with a, b 12-bit
+/// integers and c = 2047 − |a| − |b| ≥ 0 (the upper half of the octahedron
+/// |x| + |y| + |z| = 2047; a box's axis has no sign), stored as the low bytes
+/// of a, of b, and their high nibbles (3 bytes) before the bounds.
+inline constexpr int kAxisScale = 2047;
+inline constexpr unsigned kAxisRotationBytes = 3;
+/// The bytes before an oriented layout's bounds.
+inline constexpr unsigned obb_rotation_bytes(LeafLayout l) {
+  return l == LeafLayout::axis_obbs ? kAxisRotationBytes : kObbRotationBytes;
+}
+static_assert(obb_rotation_bytes(LeafLayout::obbs) + 12 == leaf_code_bytes(LeafLayout::obbs) &&
+              obb_rotation_bytes(LeafLayout::axis_obbs) + 12 == leaf_code_bytes(LeafLayout::axis_obbs));
 /// Bytes past a leaf's codes that the 8-wide tests may read (Bvh::leaf_boxes
 /// is padded by this much).
 inline constexpr unsigned kLeafCodePadding = 16;
@@ -65,7 +81,7 @@ inline LeafRay leaf_ray_scalar(const RayPrecomp& r, const Box3f& b) {
   LeafRay l;
   for (int a = 0; a < 3; ++a) {
     l.o[a] = grid_coord((r.ray.org[a] - b.lower[a]) * s[a]);
-    l.d[a] = Leaf == LeafLayout::obbs ? grid_dir(r.ray.dir[a] * s[a]) : grid_inv_dir(r.inv_dir[a] / s[a]);
+    l.d[a] = oriented_leaf(Leaf) ? grid_dir(r.ray.dir[a] * s[a]) : grid_inv_dir(r.inv_dir[a] / s[a]);
   }
   return l;
 }
@@ -92,7 +108,7 @@ template <LeafLayout Leaf>
   const __m128 o = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(&r.ray.org.x), lo), s),
                                          _mm_set1_ps(kLeafGridScale)),
                               _mm_set1_ps(kLeafGridOffset));
-  const __m128 d = Leaf == LeafLayout::obbs
+  const __m128 d = oriented_leaf(Leaf)
                        ? _mm_mul_ps(_mm_mul_ps(_mm_loadu_ps(&r.ray.dir.x), s), _mm_set1_ps(kLeafGridScale))
                        : _mm_mul_ps(_mm_div_ps(xyz_after(&r.inv_dir_len), s), _mm_set1_ps(1.0f / kLeafGridScale));
   alignas(16) float out[8];
@@ -131,7 +147,7 @@ template <LeafLayout Leaf, int W>
 /// lane i then reads as leaf_ray<Leaf>(u, i).
 template <bool Simd, LeafLayout Leaf, int W>
 [[gnu::always_inline]] inline void to_leaf_rays(UnitRays<W>& u) {
-  constexpr bool oriented = Leaf == LeafLayout::obbs;
+  constexpr bool oriented = oriented_leaf(Leaf);
   float(&d)[3][W] = oriented ? u.dir : u.inv_dir;
   constexpr float dscale = oriented ? kLeafGridScale : 1.0f / kLeafGridScale;
 #if defined(__AVX2__)
@@ -160,7 +176,7 @@ template <bool Simd, LeafLayout Leaf, int W>
 }
 template <LeafLayout Leaf, int W>
 [[gnu::always_inline]] inline LeafRay leaf_ray(const UnitRays<W>& u, int i) {
-  const float(&d)[3][W] = Leaf == LeafLayout::obbs ? u.dir : u.inv_dir;
+  const float(&d)[3][W] = oriented_leaf(Leaf) ? u.dir : u.inv_dir;
   return {{u.o[0][i], u.o[1][i], u.o[2][i]}, {d[0][i], d[1][i], d[2][i]}};
 }
 
@@ -179,6 +195,14 @@ void encode_leaf_boxes(const std::vector<Curve>& curves, std::span<const Segment
 /// with the rotation as decoded, so they hold the segment whatever its rounding.
 void encode_leaf_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs, const OrientedBox& f,
                       uint8_t* out);
+
+/// The same as axis-coded boxes: out[j·n + k] the low byte of a (j = 0) and
+/// of b (j = 1) and their high nibbles (j = 2, a's low), then from out + 3n
+/// the int16 bounds along rows z, x, y as encode_leaf_obbs writes them, in
+/// units of kAxisBoundToRow of the integer rows. The axis is the direction
+/// of c3 − c0 in the grid.
+void encode_leaf_axis_obbs(const std::vector<Curve>& curves, std::span<const SegmentRef> refs,
+                           const OrientedBox& f, uint8_t* out);
 
 /// Bit k set when the ray enters segment k's box closer than tfar: the
 /// reference. `q` points at the leaf's 6·n codes. Where `entry` is given,
@@ -222,6 +246,35 @@ inline constexpr float kObbRowScale[3] = {1.0f / kObbRotationScale, 1.0f / kObbR
 /// scaling either.
 inline constexpr float kObbBoundToRow[3] = {kObbRotationScale / kObbBoundScale, kObbRotationScale / kObbBoundScale,
                                             kObbRotationScale * kObbRotationScale / kObbBoundScale};
+/// Axis-coded boxes' rows in integer units, exact in float (no rounding for
+/// the encoder and the tests to agree on): the axis z; x = z × e for the
+/// coordinate axis e of the smaller of |a| and |b|, never zero (x = (0, c, −b)
+/// or (−c, 0, a)); y = z × x. Their lengths reach 2047, 2895 and 5.93e6.
+inline void axis_obb_integer_rows(const uint8_t* q, unsigned n, unsigned k, float (&rows)[3][3]) {
+  const uint32_t hi = q[2 * n + k];
+  const float a = float(int32_t(uint32_t(q[k]) << 20 | hi << 28) >> 20);
+  const float b = float(int32_t(uint32_t(q[n + k]) << 20 | (hi >> 4) << 28) >> 20);
+  const float abs_a = std::fabs(a), abs_b = std::fabs(b);
+  const float c = (float(kAxisScale) - abs_a) - abs_b;
+  rows[0][0] = a, rows[0][1] = b, rows[0][2] = c;
+  if (abs_a <= abs_b) rows[1][0] = 0.0f, rows[1][1] = c, rows[1][2] = -b;
+  else rows[1][0] = -c, rows[1][1] = 0.0f, rows[1][2] = a;
+  obb_third_row(rows[0], rows[1], rows[2]);
+}
+/// A stored bound in axis-coded row r's integer units: bound · kAxisBoundToRow[r]
+/// (powers of two, exact; the grid's points lie within 440 of its origin, so
+/// every bound fits 16 bits, to 1/18 of a grid unit along z, 1/7 along x and
+/// 1/4 along y at worst).
+inline constexpr float kAxisBoundToRow[3] = {64.0f, 128.0f, 262144.0f};
+/// Segment k's integer rows and bound scales of an oriented layout.
+template <LeafLayout Leaf>
+inline void integer_rows(const uint8_t* q, unsigned n, unsigned k, float (&rows)[3][3]) {
+  static_assert(oriented_leaf(Leaf));
+  if constexpr (Leaf == LeafLayout::axis_obbs) axis_obb_integer_rows(q, n, k, rows);
+  else obb_integer_rows(q, n, k, rows);
+}
+template <LeafLayout Leaf>
+inline constexpr const float (&kBoundToRow)[3] = Leaf == LeafLayout::axis_obbs ? kAxisBoundToRow : kObbBoundToRow;
 /// Segment k's rotation as the tests use it (the encoder takes its bounds along these rows).
 inline void decode_obb_rotation(const uint8_t* q, unsigned n, unsigned k, float (&rot)[3][3]) {
   obb_integer_rows(q, n, k, rot);
@@ -240,19 +293,21 @@ inline float row_dot(const float (&m)[3], const float (&v)[3]) {
 }
 }  // namespace detail
 
-/// As leaf_box_mask_scalar, for oriented boxes: `q` points at the leaf's 18·n codes.
+/// As leaf_box_mask_scalar, for oriented boxes (of layout Leaf): `q` points
+/// at the leaf's leaf_code_bytes(Leaf)·n codes.
+template <LeafLayout Leaf = LeafLayout::obbs>
 inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
                                      float* entry = nullptr) {
-  const uint8_t* q16 = q + kObbRotationBytes * n;
+  const uint8_t* q16 = q + obb_rotation_bytes(Leaf) * n;
   unsigned mask = 0;
   for (unsigned k = 0; k < n; ++k) {
     float rows[3][3];
-    detail::obb_integer_rows(q, n, k, rows);
+    detail::integer_rows<Leaf>(q, n, k, rows);
     float t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
       const float o = detail::row_dot(rows[row], l.o);
       const float id = 1.0f / detail::row_dot(rows[row], l.d);
-      const float kappa = detail::kObbBoundToRow[row];
+      const float kappa = detail::kBoundToRow<Leaf>[row];
       t0[row] = std::fma(detail::obb_raw_bound(q16, row * n + k), kappa, -o) * id;
       t1[row] = std::fma(detail::obb_raw_bound(q16, (3 + row) * n + k), kappa, -o) * id;
     }
@@ -265,21 +320,40 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 
 #if defined(__AVX2__)
 /// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
+template <LeafLayout Leaf = LeafLayout::obbs>
 [[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
                                                      float tfar, float* entry = nullptr) {
-  const uint8_t* q16 = q + kObbRotationBytes * n;
+  const uint8_t* q16 = q + obb_rotation_bytes(Leaf) * n;
   unsigned mask = 0;
   for (unsigned k0 = 0; k0 < n; k0 += 8) {
-    auto rotation = [&](int j) {
-      const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + j * n + k0));
-      return _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(b));
+    auto code_bytes = [&](int j) {
+      return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + j * n + k0));
     };
     auto bound = [&](unsigned c) {
       const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q16 + 2 * (c * n + k0)));
       return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(b));
     };
     __m256 rot[3][3];
-    for (unsigned j = 0; j < kObbRotationBytes; ++j) rot[j / 3][j % 3] = rotation(int(j));
+    if constexpr (Leaf == LeafLayout::axis_obbs) {
+      // detail::axis_obb_integer_rows, lane by lane.
+      const __m256i hi = _mm256_cvtepu8_epi32(code_bytes(2));
+      auto coordinate = [&](int j, __m256i nibble) {
+        const __m256i low = _mm256_slli_epi32(_mm256_cvtepu8_epi32(code_bytes(j)), 20);
+        return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_or_si256(low, _mm256_slli_epi32(nibble, 28)), 20));
+      };
+      const __m256 a = coordinate(0, hi), b = coordinate(1, _mm256_srli_epi32(hi, 4));
+      const __m256 sign = _mm256_set1_ps(-0.0f);
+      const __m256 abs_a = _mm256_andnot_ps(sign, a), abs_b = _mm256_andnot_ps(sign, b);
+      const __m256 c = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(float(kAxisScale)), abs_a), abs_b);
+      const __m256 y_axis = _mm256_cmp_ps(abs_a, abs_b, _CMP_LE_OQ);  // x = (0, c, −b), else (−c, 0, a)
+      rot[0][0] = a, rot[0][1] = b, rot[0][2] = c;
+      rot[1][0] = _mm256_andnot_ps(y_axis, _mm256_xor_ps(c, sign));
+      rot[1][1] = _mm256_and_ps(y_axis, c);
+      rot[1][2] = _mm256_blendv_ps(a, _mm256_xor_ps(b, sign), y_axis);
+    } else {
+      for (unsigned j = 0; j < kObbRotationBytes; ++j)
+        rot[j / 3][j % 3] = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(code_bytes(int(j))));
+    }
     detail::obb_third_row(rot[0], rot[1], rot[2]);
     __m256 t0[3], t1[3];
     for (int row = 0; row < 3; ++row) {
@@ -291,7 +365,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
       };
       const __m256 o = row_dot(l.o), dd = row_dot(l.d);
       const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), dd);
-      const __m256 kappa = _mm256_set1_ps(detail::kObbBoundToRow[row]);
+      const __m256 kappa = _mm256_set1_ps(detail::kBoundToRow<Leaf>[row]);
       t0[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(row)), kappa, o), id);
       t1[row] = _mm256_mul_ps(_mm256_fmsub_ps(bound(unsigned(3 + row)), kappa, o), id);
     }
@@ -321,9 +395,10 @@ inline unsigned leaf_box_mask(const uint8_t* q, unsigned n, const LeafRay& l, fl
                               float* entry = nullptr) {
   return leaf_box_mask_scalar(q, n, l, tnear, tfar, entry);
 }
+template <LeafLayout Leaf = LeafLayout::obbs>
 inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear, float tfar,
                               float* entry = nullptr) {
-  return leaf_obb_mask_scalar(q, n, l, tnear, tfar, entry);
+  return leaf_obb_mask_scalar<Leaf>(q, n, l, tnear, tfar, entry);
 }
 #endif
 
@@ -335,7 +410,8 @@ template <LeafLayout Leaf, bool Simd>
   if constexpr (Leaf == LeafLayout::boxes)
     return Simd ? leaf_box_mask(q, n, l, tnear, tfar, entry) : leaf_box_mask_scalar(q, n, l, tnear, tfar, entry);
   else
-    return Simd ? leaf_obb_mask(q, n, l, tnear, tfar, entry) : leaf_obb_mask_scalar(q, n, l, tnear, tfar, entry);
+    return Simd ? leaf_obb_mask<Leaf>(q, n, l, tnear, tfar, entry)
+                : leaf_obb_mask_scalar<Leaf>(q, n, l, tnear, tfar, entry);
 }
 
 }  // namespace hb

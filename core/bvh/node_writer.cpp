@@ -161,6 +161,7 @@ class Writer {
       const auto refs = std::span(bvh_.leaf_refs).subspan(first, c.count);
       uint8_t* out = bvh_.leaf_boxes.data() + bytes * first;
       if (layout_.leaf == LeafLayout::boxes) encode_leaf_boxes(curves_, refs, frame, out);
+      else if (layout_.leaf == LeafLayout::axis_obbs) encode_leaf_axis_obbs(curves_, refs, frame, out);
       else encode_leaf_obbs(curves_, refs, frame, out);
     }
     return NodeRef::leaf(first, c.count);

@@ -121,6 +121,7 @@ decltype(auto) with_layout(TraversalLayout l, F&& f) {
     switch (l.leaf) {
       case LeafLayout::boxes: return f.template operator()<Q, LeafLayout::boxes>();
       case LeafLayout::obbs: return f.template operator()<Q, LeafLayout::obbs>();
+      case LeafLayout::axis_obbs: return f.template operator()<Q, LeafLayout::axis_obbs>();
       default: return f.template operator()<Q, LeafLayout::refs>();
     }
   };

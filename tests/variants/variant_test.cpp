@@ -104,7 +104,7 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   // The paper's leaves keep 64-bit references, boxed ones 32-bit references.
   EXPECT_TRUE(c.leaf == "refs" ? b.leaf_refs32.empty() : b.leaf_refs.empty());
   // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
-  const unsigned code_bytes = c.leaf == "boxes" ? 6 : (c.leaf == "obbs" ? 18 : 0);
+  const unsigned code_bytes = c.leaf == "boxes" ? 6 : c.leaf == "obbs" ? 18 : c.leaf == "axis-obbs" ? 15 : 0;
   // The references end in kLeafRefPadding copies of the last (none without leaves).
   const size_t refs = b.leaf_ref_count() == 0 ? 0 : b.leaf_ref_count() - kLeafRefPadding;
   EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * refs + kLeafCodePadding : 0u);
@@ -261,6 +261,9 @@ INSTANTIATE_TEST_SUITE_P(BoxedLeaves1, VariantTest, ::testing::ValuesIn(cases(tr
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "obbs", 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy"}, "obbs", 16)), case_name);
 INSTANTIATE_TEST_SUITE_P(OrientedLeaves3, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "obbs", 3)), case_name);
+INSTANTIATE_TEST_SUITE_P(AxisOrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "curly", "fur"}, "axis-obbs", 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(AxisOrientedLeaves16, VariantTest, ::testing::ValuesIn(cases(true, {"wavy"}, "axis-obbs", 16)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideAxisOrientedLeaves, VariantTest, ::testing::ValuesIn(cases(true, {"random", "fur"}, "axis-obbs", 16, 8)), case_name);
 // 8-wide nodes (option width), with each kind of leaf.
 INSTANTIATE_TEST_SUITE_P(Wide, VariantTest, ::testing::ValuesIn(cases(true, {"random", "wavy", "curly", "fur"}, "refs", 4, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideLeaf1, VariantTest, ::testing::ValuesIn(cases(true, {"curly"}, "refs", 1, 8)), case_name);
@@ -278,6 +281,7 @@ INSTANTIATE_TEST_SUITE_P(EmbreeSah, VariantTest, ::testing::ValuesIn(with(cases(
 INSTANTIATE_TEST_SUITE_P(FramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "wavy", "curly", "fur"})), case_name);
 INSTANTIATE_TEST_SUITE_P(FramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"random", "fur"}, "boxes", 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideFramedQuantAxis, VariantTest, ::testing::ValuesIn(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"curly"}, "boxes", 8, 8)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
@@ -487,7 +491,7 @@ TEST(Variants, AHitInABoxedLeafCullsTheSegmentsBehindIt) {
     curves->push_back(c);
   }
   const std::vector<Ray> rays = {{{0.1f, 0.01f, -5.0f}, {0.0f, 0.0f, 1.0f}}};
-  for (const char* leaf : {"boxes", "obbs"})
+  for (const char* leaf : {"boxes", "obbs", "axis-obbs"})
     for (unsigned width : {4u, 8u}) {
       VariantParams p;
       p.leaf_size = 16;

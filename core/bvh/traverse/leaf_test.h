@@ -47,7 +47,7 @@ struct LeafTest {
       const RayCurve rc = to_ray_space(r, curves[own.curve()]);
       // The hull cull, except behind oriented leaf boxes, which leave it
       // too little to cull to pay for itself.
-      if (Cull && Leaf != LeafLayout::obbs && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
+      if (Cull && !oriented_leaf(Leaf) && !segment_may_hit(r, rc, own, std::min(r.ray.tfar, hit.t))) return;
       const SegmentRef seg = own.with_curve(bvh.model_curve(uint32_t(own.curve())));
       unsigned pieces = Simd ? intersect_segment_simd(r, rc, seg, bvh.levels, hit)
                              : intersect_segment(r, rc, seg, bvh.levels, hit);

@@ -40,6 +40,7 @@ Leaf random_leaf(Rng& rng, unsigned n, bool oriented) {
 std::vector<uint8_t> codes_of(const Leaf& l, LeafLayout layout = LeafLayout::boxes) {
   std::vector<uint8_t> q(leaf_code_bytes(layout) * l.refs.size() + kLeafCodePadding, 0);
   if (layout == LeafLayout::boxes) encode_leaf_boxes(l.curves, l.refs, l.frame, q.data());
+  else if (layout == LeafLayout::axis_obbs) encode_leaf_axis_obbs(l.curves, l.refs, l.frame, q.data());
   else encode_leaf_obbs(l.curves, l.refs, l.frame, q.data());
   return q;
 }
@@ -63,42 +64,64 @@ void for_random_leaves(uint64_t seed, LeafLayout layout, F f) {
   }
 }
 
-TEST(LeafBoxes, OrientedCodesHoldEveryPointOfTheSegmentWithAMargin) {
+/// Segment k's rows as an oriented layout's encoder takes its bounds along
+/// them, each row's length in them (a grid unit along it) and what turns a
+/// stored bound into their units.
+struct OrientedRows {
+  Vec3f m[3];
+  float unit[3], to_row[3];
+};
+OrientedRows oriented_rows(LeafLayout layout, const std::vector<uint8_t>& q, unsigned n, unsigned k) {
+  OrientedRows o;
+  float rot[3][3];
+  if (layout == LeafLayout::axis_obbs) detail::axis_obb_integer_rows(q.data(), n, k, rot);
+  else detail::decode_obb_rotation(q.data(), n, k, rot);
+  for (int r = 0; r < 3; ++r) {
+    o.m[r] = {rot[r][0], rot[r][1], rot[r][2]};
+    o.unit[r] = layout == LeafLayout::axis_obbs ? length(o.m[r]) : 1.0f;
+    o.to_row[r] = layout == LeafLayout::axis_obbs ? detail::kAxisBoundToRow[r] : 1.0f / kObbBoundScale;
+  }
+  return o;
+}
+
+class OrientedCodes : public ::testing::TestWithParam<LeafLayout> {};
+
+TEST_P(OrientedCodes, HoldEveryPointOfTheSegmentWithAMargin) {
   // Along each row of the decoded rotation, the points of the segment's tube
   // (a ball of its radius is an ellipsoid in the grid) lie a grid unit inside
   // the bounds.
+  const LeafLayout layout = GetParam();
   double slack = 0;
   size_t rows = 0;
-  for_random_leaves(6, LeafLayout::obbs, [&](int trial, unsigned n, const Leaf& l, const std::vector<uint8_t>& q) {
+  for_random_leaves(6, layout, [&](int trial, unsigned n, const Leaf& l, const std::vector<uint8_t>& q) {
     const Vec3f gs = unit_scale(l.frame.box) * kLeafGridScale;
     for (unsigned k = 0; k < n; ++k) {
       const SegmentRef r = l.refs[k];
-      float rot[3][3];
-      detail::decode_obb_rotation(q.data(), n, k, rot);
+      const OrientedRows o = oriented_rows(layout, q, n, k);
       for (int row = 0; row < 3; ++row) {
-        const Vec3f m{rot[row][0], rot[row][1], rot[row][2]};
-        int16_t lo, hi;
-        std::memcpy(&lo, &q[kObbRotationBytes * n + 2 * (row * n + k)], 2);
-        std::memcpy(&hi, &q[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], 2);
+        const Vec3f m = o.m[row];
+        int16_t lo16, hi16;
+        std::memcpy(&lo16, &q[obb_rotation_bytes(layout) * n + 2 * (row * n + k)], 2);
+        std::memcpy(&hi16, &q[obb_rotation_bytes(layout) * n + 2 * ((3 + row) * n + k)], 2);
+        const float lo = float(lo16) * o.to_row[row], hi = float(hi16) * o.to_row[row];
+        const float margin = 0.99f * o.unit[row];
         const float width = std::sqrt(m.x * m.x * gs.x * gs.x + m.y * m.y * gs.y * gs.y + m.z * m.z * gs.z * gs.z);
-        float plo = INFINITY, phi = -INFINITY;
         for (int i = 0; i <= 64; ++i) {
           const Vec4f p = eval(l.curves[r.curve()], r.u0() + (r.u1() - r.u0()) * float(i) / 64.0f);
           const float x = dot(m, grid_of(l, p.xyz()));
           const float w = p.w * width;
-          EXPECT_LE(float(lo) / kObbBoundScale, x - w - 0.99f) << "trial " << trial << " segment " << k << " row " << row;
-          EXPECT_GE(float(hi) / kObbBoundScale, x + w + 0.99f) << "trial " << trial << " segment " << k << " row " << row;
-          plo = std::min(plo, x - w), phi = std::max(phi, x + w);
+          EXPECT_LE(lo, x - w - margin) << "trial " << trial << " segment " << k << " row " << row;
+          EXPECT_GE(hi, x + w + margin) << "trial " << trial << " segment " << k << " row " << row;
         }
         // The definition's extent: the segment's control points (its hull)
-        // and its largest radius, along the row.
+        // and its largest radius, along the row; in grid units.
         const Curve sc = segment_curve(l.curves[r.curve()], r);
         float hlo = INFINITY, hhi = -INFINITY;
         for (const Vec4f& p : sc.cp) {
           const float x = dot(m, grid_of(l, p.xyz()));
           hlo = std::min(hlo, x), hhi = std::max(hhi, x);
         }
-        slack += (float(hi) - float(lo)) / kObbBoundScale - (hhi - hlo + 2.0f * max_radius(sc) * width);
+        slack += ((hi - lo) - (hhi - hlo + 2.0f * max_radius(sc) * width)) / o.unit[row];
         ++rows;
       }
     }
@@ -106,6 +129,36 @@ TEST(LeafBoxes, OrientedCodesHoldEveryPointOfTheSegmentWithAMargin) {
   // Tight besides the margin: the bounds exceed the hull and radius along
   // each row by the two grid units of margin and their rounding, no more.
   EXPECT_LT(slack / double(rows), 2.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(LeafBoxes, OrientedCodes, ::testing::Values(LeafLayout::obbs, LeafLayout::axis_obbs),
+                         [](const auto& info) { return info.param == LeafLayout::obbs ? "Obbs" : "AxisObbs"; });
+
+TEST(LeafBoxes, AxisCodesAreOnTheOctahedronAndTheirRowsOrthogonal) {
+  // Every stored axis has |a| + |b| ≤ 2047 (so c ≥ 0), lies along the
+  // segment's chord in the grid within the 12 bits' rounding, and x, y are
+  // orthogonal to it and to each other, none of them zero.
+  for_random_leaves(8, LeafLayout::axis_obbs, [&](int trial, unsigned n, const Leaf& l, const std::vector<uint8_t>& q) {
+    for (unsigned k = 0; k < n; ++k) {
+      const OrientedRows o = oriented_rows(LeafLayout::axis_obbs, q, n, k);
+      const Vec3f z = o.m[0], x = o.m[1], y = o.m[2];
+      EXPECT_GE(z.z, 0.0f) << "trial " << trial;
+      EXPECT_EQ(std::fabs(z.x) + std::fabs(z.y) + z.z, float(kAxisScale)) << "trial " << trial;
+      // (Exactly: integers, their products summed in double.)
+      auto dot_exact = [](Vec3f u, Vec3f v) {
+        return double(u.x) * double(v.x) + double(u.y) * double(v.y) + double(u.z) * double(v.z);
+      };
+      EXPECT_EQ(dot_exact(z, x), 0.0) << "trial " << trial;
+      EXPECT_EQ(dot_exact(z, y), 0.0) << "trial " << trial;
+      EXPECT_EQ(dot_exact(x, y), 0.0) << "trial " << trial;
+      EXPECT_GT(length(x), 0.0f) << "trial " << trial;
+      EXPECT_GT(length(y), 0.0f) << "trial " << trial;
+      const Curve sc = segment_curve(l.curves[l.refs[k].curve()], l.refs[k]);
+      const Vec3f chord = grid_of(l, sc.cp[3].xyz()) - grid_of(l, sc.cp[0].xyz());
+      if (length(chord) > 1.0f)
+        EXPECT_GT(std::fabs(dot(normalize(chord), z / length(z))), 0.9995f) << "trial " << trial << " segment " << k;
+    }
+  });
 }
 
 TEST(LeafBoxes, CodesHoldEveryPointOfTheSegmentWithAMargin) {
@@ -151,7 +204,7 @@ Ray ray_through(Rng& rng, const Leaf& l, unsigned k) {
 
 TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
   Rng rng(9);
-  size_t entered = 0, entered_oriented = 0;
+  size_t entered = 0, entered_oriented = 0, entered_axis = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     const bool oriented = trial % 2 == 0;
     const unsigned n = 1 + rng.below(16);
@@ -186,14 +239,20 @@ TEST(LeafBoxes, AFramedRayEntersTheBoxOfEverySegmentItPasses) {
     EXPECT_EQ(mask, leaf_box_mask_scalar(q.data(), n, lr, r.ray.tnear, r.ray.tfar));
     // Beyond the segment's box, nothing: a ray that ends before it.
     EXPECT_FALSE(leaf_box_mask(q.data(), n, lr, r.ray.tnear, -1.0f)) << "tfar below tnear";
-    // The same for the oriented boxes, which cull more.
+    // The same for the oriented boxes, which cull more, of either coding.
     const std::vector<uint8_t> qo = codes_of(l, LeafLayout::obbs);
     const unsigned omask = leaf_obb_mask(qo.data(), n, lro, r.ray.tnear, r.ray.tfar);
     EXPECT_TRUE(omask >> k & 1) << "trial " << trial << (oriented ? " (OBB frame)" : " (AABB frame), oriented boxes");
     EXPECT_EQ(omask, leaf_obb_mask_scalar(qo.data(), n, lro, r.ray.tnear, r.ray.tfar));
+    const std::vector<uint8_t> qa = codes_of(l, LeafLayout::axis_obbs);
+    const unsigned amask = leaf_obb_mask<LeafLayout::axis_obbs>(qa.data(), n, lro, r.ray.tnear, r.ray.tfar);
+    EXPECT_TRUE(amask >> k & 1) << "trial " << trial << (oriented ? " (OBB frame)" : " (AABB frame), axis-coded boxes");
+    EXPECT_EQ(amask, leaf_obb_mask_scalar<LeafLayout::axis_obbs>(qa.data(), n, lro, r.ray.tnear, r.ray.tfar));
     entered += unsigned(__builtin_popcount(mask)), entered_oriented += unsigned(__builtin_popcount(omask));
+    entered_axis += unsigned(__builtin_popcount(amask));
   }
   EXPECT_LT(entered_oriented, entered) << "oriented boxes are the tighter";
+  EXPECT_LT(entered_axis, entered) << "axis-coded oriented boxes too";
 }
 
 TEST(LeafBoxes, LeafRaysOfAxisAlignedFramesAreTheScalarOnesBitForBit) {
@@ -231,7 +290,7 @@ TEST(LeafBoxes, LeafRaysOfAxisAlignedFramesAreTheScalarOnesBitForBit) {
 TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
   Rng rng(13);
   const float inf = std::numeric_limits<float>::infinity();
-  size_t taken = 0, total = 0;
+  size_t taken = 0, taken_axis = 0, total = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const unsigned n = 1 + rng.below(16);
     std::vector<uint8_t> q(6 * n + 8);
@@ -274,6 +333,13 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
         << "trial " << trial << ", " << n << " oriented boxes";
     ASSERT_TRUE(same_entries(osimd)) << "trial " << trial << ", " << n << " oriented boxes";
     ASSERT_EQ(osimd, leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar)) << "the entries change nothing";
+    // The same codes read as axis-coded boxes (3 bytes of axis, then bounds):
+    // any axis, on the octahedron or not, decides alike in both tests.
+    const unsigned asimd = leaf_obb_mask<LeafLayout::axis_obbs>(qo.data(), n, lo, 0.0f, tfar, e_simd);
+    ASSERT_EQ(asimd, leaf_obb_mask_scalar<LeafLayout::axis_obbs>(qo.data(), n, lo, 0.0f, tfar, e_scalar))
+        << "trial " << trial << ", " << n << " axis-coded boxes";
+    ASSERT_TRUE(same_entries(asimd)) << "trial " << trial << ", " << n << " axis-coded boxes";
+    taken_axis += unsigned(__builtin_popcount(asimd));
     const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar, e_simd);
     ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar, e_scalar))
         << "trial " << trial << ", " << n << " boxes";
@@ -283,6 +349,7 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
     total += n;
   }
   EXPECT_GT(taken, total / 100) << "some boxes are entered";
+  EXPECT_GT(taken_axis, 0u) << "some axis-coded boxes are entered";
   EXPECT_LT(taken, total / 2) << "and many are not";
 }
 
