@@ -481,8 +481,9 @@ TEST(Variants, EmbreeSahChangesOrientedBuildsOnly) {
 }
 
 // Four straight hairs stacked along a ray, in one leaf, the nearest stored
-// second: a boxed leaf loads the nearest whose box the ray enters first, and
-// its hit culls the three behind it, whatever their order in the leaf.
+// second: a boxed leaf tests them in its order, and the hit on the nearest
+// culls the two stored after it, which lie behind it (the first is tested
+// before any hit is known).
 TEST(Variants, AHitInABoxedLeafCullsTheSegmentsBehindIt) {
   auto curves = std::make_shared<std::vector<Curve>>();
   for (float z : {2.0f, 0.0f, 4.0f, 6.0f}) {
@@ -506,7 +507,7 @@ TEST(Variants, AHitInABoxedLeafCullsTheSegmentsBehindIt) {
       EXPECT_NEAR(hits[0].t, 5.0f, 0.05f) << leaf << " " << width;
       EXPECT_EQ(c->visits_leaf, 1u) << leaf << " " << width << ": the hairs must share a leaf for this test";
       EXPECT_EQ(c->segment_tests, 4u) << leaf << " " << width;
-      EXPECT_EQ(c->segment_loads, 1u) << leaf << " " << width;
+      EXPECT_EQ(c->segment_loads, 2u) << leaf << " " << width;
     }
 }
 

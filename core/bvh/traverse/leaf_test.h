@@ -67,22 +67,18 @@ struct LeafTest {
     else if (largest_leaf > 4) prefetch_curves.template operator()<8>();
     else prefetch_curves.template operator()<4>();
     if constexpr (Boxes) {
-      // Only the segments whose box the ray enters, nearest box first, and
-      // none whose box it enters beyond the closest hit found so far (a
-      // hit in an earlier segment of the leaf culls the rest, as it culls
-      // the stack's farther entries).
+      // Only the segments whose box the ray enters, and none whose box it
+      // enters beyond the closest hit found so far (a hit in an earlier
+      // segment of the leaf culls the rest, as it culls the stack's farther
+      // entries). In the leaf's order: testing the nearest box first costs
+      // more in mispredicted choices than it saves (docs/performance.md).
       constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
       const uint8_t* codes = bvh.leaf_boxes.data() + kCodeBytes * ref.leaf_first();
       alignas(32) float entry[16];
-      unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
-      while (todo) {
-        unsigned k = unsigned(__builtin_ctz(todo));
-        for (unsigned m = todo & (todo - 1); m; m &= m - 1) {
-          const unsigned j = unsigned(__builtin_ctz(m));
-          if (entry[j] < entry[k]) k = j;
-        }
-        if (entry[k] > hit.t) break;
-        todo &= ~(1u << k);
+      const unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
+      for (unsigned m = todo; m; m &= m - 1) {
+        const unsigned k = unsigned(__builtin_ctz(m));
+        if (entry[k] > hit.t) continue;
         if constexpr (Count) ++counters.segment_loads;
         test(k);
       }
