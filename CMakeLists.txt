@@ -102,5 +102,16 @@ if(HAIRBENCH_TESTS)
     HB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     HB_CLI="$<TARGET_FILE:hairbench>")
   include(GoogleTest)
-  gtest_discover_tests(hairbench_tests DISCOVERY_TIMEOUT 60)
+  # Each test on its own (label "each": `ctest -L each -R NAME`), and the
+  # whole suite in shards of one process each (label "shard", what the
+  # release and asan test presets run): starting the binary costs 0.25-0.35 s
+  # (OpenImageIO's libraries), ten times what most tests take.
+  gtest_discover_tests(hairbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS each)
+  set(HB_TEST_SHARDS 6)
+  math(EXPR last "${HB_TEST_SHARDS} - 1")
+  foreach(i RANGE ${last})
+    add_test(NAME hairbench_tests.shard-${i} COMMAND hairbench_tests --gtest_brief=1)
+    set_tests_properties(hairbench_tests.shard-${i} PROPERTIES LABELS shard
+                         ENVIRONMENT "GTEST_TOTAL_SHARDS=${HB_TEST_SHARDS};GTEST_SHARD_INDEX=${i}")
+  endforeach()
 endif()
