@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "harness/cli.h"
+#include "core/bvh/huge_pages.h"
 #include "harness/memory.h"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,12 @@ int main(int argc, char** argv) {
                  "such as 8G; past it the command stops with an out-of-memory message (exit 3)")
       ->capture_default_str()
       ->each([](const std::string& spec) { hb::set_memory_limit(hb::parse_memory_limit(spec)); });
+  app.add_option_function<std::string>(
+         "--huge-pages", [](const std::string& v) { hb::set_huge_pages_enabled(v == "on"); },
+         "on: the arrays our traversal reads, and the curves and indices Embree's leaves read, are put on 2 MiB "
+         "pages where Linux grants them (Embree's own BVH is, whatever is asked); off: 4 KiB pages, to measure "
+         "what they buy. Results are the same either way (default on)")
+      ->check(CLI::IsMember({"on", "off"}));
   hb::cli::add_generate(app);
   hb::cli::add_info(app);
   hb::cli::add_export_curves(app);

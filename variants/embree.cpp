@@ -8,6 +8,7 @@
 // (a quad versus a distance test, see docs/embree.md), so `hairbench
 // validate` and the tests measure the agreement instead of asserting equality.
 #include <embree3/rtcore.h>
+#include "core/bvh/huge_pages.h"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
@@ -105,6 +106,10 @@ class EmbreeVariant final : public Variant {
     vertices_.push_back(Curve{});
     indices_.resize(n);
     for (size_t i = 0; i < n; ++i) indices_[i] = uint32_t(4 * i);
+    // Embree puts its BVH on huge pages whatever its "hugepages" setting; the
+    // curves and indices its leaves read are ours, so they get what ours get.
+    use_huge_pages(vertices_);
+    use_huge_pages(indices_);
     report_.prim_gen_seconds = seconds_since(t0);
 
     scene_ = rtcNewScene(device_);

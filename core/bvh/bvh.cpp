@@ -1,5 +1,7 @@
 #include "core/bvh/bvh.h"
 
+#include "core/bvh/huge_pages.h"
+
 namespace hb {
 
 namespace {
@@ -17,6 +19,16 @@ void fnv_vec(uint64_t& h, const std::vector<T>& v) {
   fnv(h, v.data(), v.size() * sizeof(T));
 }
 }  // namespace
+
+template <int W>
+size_t BvhOf<W>::use_huge_pages() const {
+  size_t granted = hb::use_huge_pages(aabb_nodes) + hb::use_huge_pages(obb_nodes) + hb::use_huge_pages(obb4_nodes) +
+                   hb::use_huge_pages(quant_nodes) + hb::use_huge_pages(framed_quant_nodes) +
+                   hb::use_huge_pages(leaf_refs) + hb::use_huge_pages(leaf_refs32) + hb::use_huge_pages(leaf_boxes) +
+                   hb::use_huge_pages(curve_ids);
+  if (curves) granted += hb::use_huge_pages(*curves);
+  return granted;
+}
 
 template <int W>
 uint64_t BvhOf<W>::hash() const {

@@ -94,6 +94,9 @@ struct BvhOf {
   uint64_t leaf_ref_count() const { return leaf_refs.size() + leaf_refs32.size(); }
   /// The model's index of curve i of `curves`.
   uint32_t model_curve(uint32_t i) const { return curve_ids[i]; }
+  /// Backs every array traversal reads with huge pages where the kernel
+  /// grants them (huge_pages.h); returns the bytes granted.
+  size_t use_huge_pages() const;
   /// FNV-1a over the node arrays, the leaf array, the curve order and the root
   /// reference: the same hash means the same tree, byte for byte.
   uint64_t hash() const;

@@ -229,6 +229,7 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
     for (SegmentRef r : bvh.leaf_refs) bvh.leaf_refs32.push_back(SegmentRef32::from(r));
     std::vector<SegmentRef>().swap(bvh.leaf_refs);  // its allocation freed, not only emptied
   }
+  bvh.use_huge_pages();
   return bvh;
 }
 

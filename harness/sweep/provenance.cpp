@@ -11,6 +11,7 @@
 
 #include <tbb/info.h>
 
+#include "core/bvh/huge_pages.h"
 #include "variants/embree.h"
 
 namespace hb {
@@ -95,6 +96,9 @@ nlohmann::json provenance() {
                {"tbb_concurrency", tbb::info::default_concurrency()}}},
       {"compiler", {{"version", kCompiler}, {"build_type", HB_BUILD_TYPE}, {"flags", HB_CXX_FLAGS}}},
       {"embree", embree_library_info()},
+      // Page size changes speed at the paper's scale: what was asked, and the kernel's policy.
+      {"huge_pages", {{"asked", huge_pages_enabled()},
+                      {"transparent_hugepage", run("cat /sys/kernel/mm/transparent_hugepage/enabled")}}},
       {"os", {{"sysname", u.sysname}, {"release", u.release}, {"version", u.version}, {"machine", u.machine},
               {"pretty_name", run(". /etc/os-release && echo \"$PRETTY_NAME\"")}}},
   };

@@ -128,6 +128,7 @@ TEST(Sweep, WritesEveryRowWithProvenance) {
   EXPECT_GE(meta["cpu"]["cores"].get<int>(), 1);
   EXPECT_FALSE(meta["embree"]["version"].get<std::string>().empty());
   EXPECT_TRUE(meta["compiler"].contains("flags"));
+  EXPECT_TRUE(meta["huge_pages"]["asked"].is_boolean() && meta["huge_pages"]["transparent_hugepage"].is_string());
   EXPECT_TRUE(meta["git"].contains("commit") && meta["git"].contains("dirty"));
   // No path of the checkout: clones of one commit write the same provenance
   // (config_file is the path as given, here the test's own absolute one).
