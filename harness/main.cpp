@@ -2,9 +2,9 @@
 #include <exception>
 #include <iostream>
 
+#include "core/bvh/huge_pages.h"
 #include "core/error.h"
 #include "harness/cli.h"
-#include "core/bvh/huge_pages.h"
 #include "harness/memory.h"
 
 int main(int argc, char** argv) {

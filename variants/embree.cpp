@@ -8,7 +8,6 @@
 // (a quad versus a distance test, see docs/embree.md), so `hairbench
 // validate` and the tests measure the agreement instead of asserting equality.
 #include <embree3/rtcore.h>
-#include "core/bvh/huge_pages.h"
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
@@ -25,6 +24,7 @@
 #include <new>
 #include <sstream>
 
+#include "core/bvh/huge_pages.h"
 #include "core/error.h"
 #include "variants/embree.h"
 #include "variants/registry.h"

@@ -2,9 +2,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <fstream>
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#ifndef MADV_COLLAPSE
+#define MADV_COLLAPSE 25  // Linux 6.1; older headers lack it, older kernels refuse it
+#endif
 #endif
 
 namespace hb {
@@ -17,6 +21,13 @@ constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
 bool huge_pages_enabled() { return g_enabled.load(std::memory_order_relaxed); }
 void set_huge_pages_enabled(bool on) { g_enabled.store(on, std::memory_order_relaxed); }
 
+std::string transparent_hugepage_mode() {
+  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode;
+  std::getline(in, mode);
+  return mode;
+}
+
 size_t use_huge_pages(const void* p, size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   if (!huge_pages_enabled() || bytes < kHugePage) return 0;
@@ -25,9 +36,6 @@ size_t use_huge_pages(const void* p, size_t bytes) {
   if (end <= begin) return 0;
   void* first = reinterpret_cast<void*>(begin);
   if (madvise(first, end - begin, MADV_HUGEPAGE) != 0) return 0;
-#ifndef MADV_COLLAPSE
-#define MADV_COLLAPSE 25  // Linux 6.1; older headers lack it, older kernels refuse it
-#endif
   // Without the collapse the pages already written stay small until
   // khugepaged gets to them, which may be never within a benchmark.
   if (madvise(first, end - begin, MADV_COLLAPSE) != 0) return 0;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace hb {
@@ -25,5 +26,9 @@ size_t use_huge_pages(const std::vector<T>& v) {
 /// off` turns it off for ours and Embree's alike, to measure what it buys.
 bool huge_pages_enabled();
 void set_huge_pages_enabled(bool on);
+
+/// The kernel's transparent-huge-page policy as it states it, e.g.
+/// "always [madvise] never" (the bracket is the mode); empty where unknown.
+std::string transparent_hugepage_mode();
 
 }  // namespace hb

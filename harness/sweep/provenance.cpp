@@ -98,7 +98,7 @@ nlohmann::json provenance() {
       {"embree", embree_library_info()},
       // Page size changes speed at the paper's scale: what was asked, and the kernel's policy.
       {"huge_pages", {{"asked", huge_pages_enabled()},
-                      {"transparent_hugepage", run("cat /sys/kernel/mm/transparent_hugepage/enabled")}}},
+                      {"transparent_hugepage", transparent_hugepage_mode()}}},
       {"os", {{"sysname", u.sysname}, {"release", u.release}, {"version", u.version}, {"machine", u.machine},
               {"pretty_name", run(". /etc/os-release && echo \"$PRETTY_NAME\"")}}},
   };

@@ -6,7 +6,6 @@
 #include <sys/utsname.h>
 
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include "core/bvh/bvh.h"
@@ -21,9 +20,8 @@ constexpr size_t kHuge = size_t(2) << 20;
 /// Whether this machine should grant them: THP not "never" and Linux 6.1 or
 /// later (MADV_COLLAPSE).
 bool kernel_grants_huge_pages() {
-  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string mode;
-  if (!std::getline(in, mode) || mode.find("[never]") != std::string::npos) return false;
+  const std::string mode = transparent_hugepage_mode();
+  if (mode.empty() || mode.find("[never]") != std::string::npos) return false;
   utsname u{};
   if (::uname(&u) != 0) return false;
   int major = 0, minor = 0;
