@@ -24,7 +24,7 @@ template <int W>
 size_t BvhOf<W>::use_huge_pages() const {
   size_t granted = hb::use_huge_pages(aabb_nodes) + hb::use_huge_pages(obb_nodes) + hb::use_huge_pages(obb4_nodes) +
                    hb::use_huge_pages(quant_nodes) + hb::use_huge_pages(framed_quant_nodes) +
-                   hb::use_huge_pages(leaf_refs) + hb::use_huge_pages(leaf_refs32) + hb::use_huge_pages(leaf_boxes) +
+                   hb::use_huge_pages(leaf_refs) + hb::use_huge_pages(leaf_records) +
                    hb::use_huge_pages(curve_ids);
   if (curves) granted += hb::use_huge_pages(*curves);
   return granted;
@@ -39,8 +39,7 @@ uint64_t BvhOf<W>::hash() const {
   fnv_vec(h, quant_nodes);
   if (!framed_quant_nodes.empty()) fnv_vec(h, framed_quant_nodes);  // other layouts keep their hashes
   fnv_vec(h, leaf_refs);
-  if (!leaf_refs32.empty()) fnv_vec(h, leaf_refs32);
-  if (!leaf_boxes.empty()) fnv_vec(h, leaf_boxes);  // the paper's layouts keep their hashes
+  if (!leaf_records.empty()) fnv_vec(h, leaf_records);  // the paper's layouts keep their hashes
   fnv_vec(h, curve_ids);
   fnv(h, &root, sizeof root);
   return h;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -35,14 +36,25 @@ inline constexpr unsigned leaf_code_bytes(LeafLayout l) {
 }
 static_assert(leaf_code_bytes(LeafLayout::boxes) == 6 && leaf_code_bytes(LeafLayout::obbs) == 18 &&
               leaf_code_bytes(LeafLayout::axis_obbs) == 15 && leaf_code_bytes(LeafLayout::refs) == 0);
+/// Bytes per segment reference of a boxed leaf's record: the reference itself
+/// in 32 bits and its code (0 for the paper's leaves, which keep only
+/// references, in their own array).
+inline constexpr unsigned leaf_record_bytes(LeafLayout l) {
+  return l == LeafLayout::refs ? 0 : leaf_code_bytes(l) + unsigned(sizeof(SegmentRef32));
+}
 /// Whether a leaf layout's boxes are oriented (its test takes the ray's
 /// direction in the grid, not its inverse).
 inline constexpr bool oriented_leaf(LeafLayout l) { return l == LeafLayout::obbs || l == LeafLayout::axis_obbs; }
 
-/// References past a leaf's own that traversal may read: it asks for the
-/// curves of 4, 8 or 16 references from a leaf's first, whatever the leaf's
-/// count (traversal.h), so up to 15 past the last leaf's first.
+/// References past a leaf's own that traversal may read in the paper's
+/// leaves: it asks for the curves of 4, 8 or 16 references from a leaf's
+/// first, whatever the leaf's count (leaf_test.h), so up to 15 past the last
+/// leaf's first.
 inline constexpr unsigned kLeafRefPadding = 15;
+/// Bytes past a leaf's codes that the 8-wide box tests may read: into the
+/// next leaf's record, and past the last into this padding of
+/// BvhOf::leaf_records.
+inline constexpr unsigned kLeafCodePadding = 16;
 
 /// A hierarchy of W-wide nodes: 4 is the paper's, 8 our extension.
 template <int W>
@@ -57,17 +69,18 @@ struct BvhOf {
   /// Quantized nodes with their own frames (NodeType::quant_framed), in a
   /// hierarchy written with LayoutConfig::framed_quant instead of quant_nodes.
   std::vector<FramedQuantNode<W>> framed_quant_nodes;
-  /// The leaves' references (curve fields index `curves`), then
-  /// kLeafRefPadding copies of the last one, which traversal's prefetch reads:
-  /// in leaf_refs for the paper's leaves, in leaf_refs32 for boxed ones (the
-  /// other stays empty).
+  /// The paper's leaves: their references (curve fields index `curves`),
+  /// then kLeafRefPadding copies of the last one, which traversal's prefetch
+  /// reads. Empty for boxed leaves.
   std::vector<SegmentRef> leaf_refs;
-  std::vector<SegmentRef32> leaf_refs32;
   LeafLayout leaf_layout = LeafLayout::refs;
-  /// Boxed leaves only (leaf_boxes.h): leaf_code_bytes per reference, a
-  /// leaf's at that times leaf_first, structure of arrays; 16 bytes of
-  /// padding at the end. Empty for the paper's layouts.
-  std::vector<uint8_t> leaf_boxes;
+  /// Boxed leaves only (leaf_boxes.h): each leaf's record, at
+  /// leaf_record_bytes × leaf_first, its 32-bit references and then its codes
+  /// (leaf_code_bytes per reference, structure of arrays), so that a leaf's
+  /// visit reads one run of lines, the references (which its curve prefetch
+  /// needs) first; kLeafCodePadding bytes of padding at the end. Empty for
+  /// the paper's leaves.
+  std::vector<uint8_t> leaf_records;
   std::shared_ptr<const std::vector<Curve>> curves;
   /// curve_ids[i]: the model's index of curves[i], which hits report.
   std::vector<uint32_t> curve_ids;
@@ -85,13 +98,22 @@ struct BvhOf {
     add_nodes<FramedQuantNode<W>>(m, framed_quant_nodes.size());
     add_nodes<OBBNode<W>>(m, obb_nodes.size());
     add_nodes<OBBNode<4>>(m, obb4_nodes.size());
-    m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_refs32.size() * sizeof(SegmentRef32) + leaf_boxes.size();
+    m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_records.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;
   }
-  /// Reference i of the leaf array, padding included, whichever width it is stored in.
-  SegmentRef leaf_ref(uint64_t i) const { return leaf_refs32.empty() ? leaf_refs[i] : leaf_refs32[i].ref(); }
-  uint64_t leaf_ref_count() const { return leaf_refs.size() + leaf_refs32.size(); }
+  /// Reference k of leaf `leaf`, whichever array and width it is stored in.
+  SegmentRef leaf_ref(NodeRef leaf, unsigned k) const {
+    if (leaf_records.empty()) return leaf_refs[leaf.leaf_first() + k];
+    SegmentRef32 r;
+    std::memcpy(&r, leaf_records.data() + leaf_record_bytes(leaf_layout) * leaf.leaf_first() + sizeof r * k, sizeof r);
+    return r.ref();
+  }
+  /// Segment references the leaves hold, padding not counted.
+  uint64_t leaf_ref_count() const {
+    if (!leaf_records.empty()) return (leaf_records.size() - kLeafCodePadding) / leaf_record_bytes(leaf_layout);
+    return leaf_refs.empty() ? 0 : leaf_refs.size() - kLeafRefPadding;
+  }
   /// The model's index of curve i of `curves`.
   uint32_t model_curve(uint32_t i) const { return curve_ids[i]; }
   /// Backs every array traversal reads with huge pages where the kernel

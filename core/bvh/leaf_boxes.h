@@ -53,9 +53,6 @@ inline constexpr unsigned obb_rotation_bytes(LeafLayout l) {
 }
 static_assert(obb_rotation_bytes(LeafLayout::obbs) + 12 == leaf_code_bytes(LeafLayout::obbs) &&
               obb_rotation_bytes(LeafLayout::axis_obbs) + 12 == leaf_code_bytes(LeafLayout::axis_obbs));
-/// Bytes past a leaf's codes that the 8-wide tests may read (Bvh::leaf_boxes
-/// is padded by this much).
-inline constexpr unsigned kLeafCodePadding = 16;
 
 /// 1 / extent of a box along each axis, extents widened so the map onto the
 /// unit box stays invertible. OBB nodes' matrices (obb_to_unit_box) and the

@@ -1,6 +1,7 @@
 #include "core/bvh/node_writer.h"
 
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 #include "core/bvh/leaf_boxes.h"
@@ -25,8 +26,11 @@ namespace {
 template <int W>
 class Writer {
  public:
-  Writer(const BuildTree& tree, const std::vector<Curve>& curves, const LayoutConfig& layout, BvhOf<W>& bvh)
-      : tree_(tree), curves_(curves), layout_(layout), bvh_(bvh) {}
+  /// Boxed leaves are also listed in `boxed_leaves`, whose records still
+  /// want their references.
+  Writer(const BuildTree& tree, const std::vector<Curve>& curves, const LayoutConfig& layout, BvhOf<W>& bvh,
+         std::vector<NodeRef>& boxed_leaves)
+      : tree_(tree), curves_(curves), layout_(layout), bvh_(bvh), boxed_leaves_(boxed_leaves) {}
 
   /// Algorithm 2 (COMPRESS). The recursive call there passes
   /// `node.usesAABB == true` as parentUsesOBB; the text and Figure 3 say the
@@ -148,23 +152,27 @@ class Writer {
   const std::vector<Curve>& curves_;
   const LayoutConfig& layout_;
   BvhOf<W>& bvh_;
+  std::vector<NodeRef>& boxed_leaves_;
 
   NodeRef write_leaf(const BuildChild& c, const OrientedBox& frame) {
     if (c.count == 0) return NodeRef{};
     uint64_t first = bvh_.leaf_refs.size();
     for (uint32_t i = 0; i < c.count; ++i) bvh_.leaf_refs.push_back(tree_.prims[c.index + i]);
     bvh_.largest_leaf = std::max(bvh_.largest_leaf, unsigned(c.count));
+    const NodeRef leaf = NodeRef::leaf(first, c.count);
     if (layout_.leaf != LeafLayout::refs) {
-      // Coded while the references still name the model's curves.
-      const unsigned bytes = leaf_code_bytes(layout_.leaf);
-      bvh_.leaf_boxes.resize(bytes * (first + c.count));
+      // Coded while the references still name the model's curves; the
+      // references go in front of them once the curves are in leaf order.
+      const unsigned bytes = leaf_record_bytes(layout_.leaf);
+      bvh_.leaf_records.resize(bytes * (first + c.count));
       const auto refs = std::span(bvh_.leaf_refs).subspan(first, c.count);
-      uint8_t* out = bvh_.leaf_boxes.data() + bytes * first;
+      uint8_t* out = bvh_.leaf_records.data() + bytes * first + sizeof(SegmentRef32) * c.count;
       if (layout_.leaf == LeafLayout::boxes) encode_leaf_boxes(curves_, refs, frame, out);
       else if (layout_.leaf == LeafLayout::axis_obbs) encode_leaf_axis_obbs(curves_, refs, frame, out);
       else encode_leaf_obbs(curves_, refs, frame, out);
+      boxed_leaves_.push_back(leaf);
     }
-    return NodeRef::leaf(first, c.count);
+    return leaf;
   }
 };
 
@@ -204,12 +212,15 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.leaf_refs.reserve(tree.prims.size() + kLeafRefPadding);
   // The root has no parent box to be quantized in: it is written as if its
   // parent used an OBB, i.e. at full precision.
-  bvh.root = Writer<W>(tree, *bvh.curves, layout, bvh).write(tree.root, true, tree.root.aabb);
+  std::vector<NodeRef> boxed_leaves;
+  bvh.root = Writer<W>(tree, *bvh.curves, layout, bvh, boxed_leaves).write(tree.root, true, tree.root.aabb);
   bvh.leaf_layout = layout.leaf;
+  const bool boxed = layout.leaf != LeafLayout::refs;
   // The 8-wide box tests read up to 14 bytes past a leaf's codes.
-  if (layout.leaf != LeafLayout::refs) bvh.leaf_boxes.resize(bvh.leaf_boxes.size() + kLeafCodePadding, 0);
-  // Traversal's curve prefetch reads up to 15 references past a leaf's first (kLeafRefPadding).
-  if (!bvh.leaf_refs.empty()) bvh.leaf_refs.resize(bvh.leaf_refs.size() + kLeafRefPadding, bvh.leaf_refs.back());
+  if (boxed) bvh.leaf_records.resize(bvh.leaf_records.size() + kLeafCodePadding, 0);
+  // Traversal's curve prefetch reads up to 15 references past a leaf's first
+  // (kLeafRefPadding); a boxed leaf's reads only its own.
+  if (!bvh.leaf_refs.empty() && !boxed) bvh.leaf_refs.resize(bvh.leaf_refs.size() + kLeafRefPadding, bvh.leaf_refs.back());
   // Memory figures are array sizes: make them the allocations too.
   bvh.aabb_nodes.shrink_to_fit();
   bvh.obb_nodes.shrink_to_fit();
@@ -217,16 +228,20 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.quant_nodes.shrink_to_fit();
   bvh.framed_quant_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
-  bvh.leaf_boxes.shrink_to_fit();
+  bvh.leaf_records.shrink_to_fit();
   store_curves_in_leaf_order(bvh);
-  if (layout.leaf != LeafLayout::refs) {
+  if (boxed) {
     // Boxed leaves keep their references in 32 bits: half the bytes a leaf visit reads for them.
     if (bvh.curves->size() > SegmentRef32::kCurveLimit)
       throw Error("boxed leaves store 32-bit segment references, for at most " +
                   std::to_string(SegmentRef32::kCurveLimit) + " curves; this model has " +
                   std::to_string(bvh.curves->size()));
-    bvh.leaf_refs32.reserve(bvh.leaf_refs.size());
-    for (SegmentRef r : bvh.leaf_refs) bvh.leaf_refs32.push_back(SegmentRef32::from(r));
+    const unsigned record = leaf_record_bytes(layout.leaf);
+    for (NodeRef leaf : boxed_leaves)
+      for (unsigned k = 0; k < leaf.leaf_count(); ++k) {
+        const SegmentRef32 r = SegmentRef32::from(bvh.leaf_refs[leaf.leaf_first() + k]);
+        std::memcpy(bvh.leaf_records.data() + record * leaf.leaf_first() + sizeof r * k, &r, sizeof r);
+      }
     std::vector<SegmentRef>().swap(bvh.leaf_refs);  // its allocation freed, not only emptied
   }
   bvh.use_huge_pages();

@@ -100,15 +100,18 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
                                 b.framed_quant_nodes.capacity() * (W == 4 ? 80 : 136));
   // Framed quantized nodes replace the paper's, all of them.
   EXPECT_TRUE(c.quant_frame == "own" ? b.quant_nodes.empty() : b.framed_quant_nodes.empty());
-  EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_refs32.capacity() * 4 + b.leaf_boxes.capacity());
-  // The paper's leaves keep 64-bit references, boxed ones 32-bit references.
-  EXPECT_TRUE(c.leaf == "refs" ? b.leaf_refs32.empty() : b.leaf_refs.empty());
-  // Boxed leaves: 6 codes per reference and the padding the 8-wide test reads.
+  EXPECT_EQ(r.memory.leaf, b.leaf_refs.capacity() * 8 + b.leaf_records.capacity());
+  // The paper's leaves keep 64-bit references in their array, boxed ones
+  // records of their codes and 32-bit references.
+  EXPECT_TRUE(c.leaf == "refs" ? b.leaf_records.empty() : b.leaf_refs.empty());
+  // Boxed leaves: the codes of each reference (6, 18 or 15 bytes) and the
+  // reference (4), then the padding the 8-wide test reads.
   const unsigned code_bytes = c.leaf == "boxes" ? 6 : c.leaf == "obbs" ? 18 : c.leaf == "axis-obbs" ? 15 : 0;
-  // The references end in kLeafRefPadding copies of the last (none without leaves).
-  const size_t refs = b.leaf_ref_count() == 0 ? 0 : b.leaf_ref_count() - kLeafRefPadding;
-  EXPECT_EQ(b.leaf_boxes.size(), code_bytes ? code_bytes * refs + kLeafCodePadding : 0u);
-  for (size_t i = refs; i < b.leaf_ref_count(); ++i) EXPECT_EQ(b.leaf_ref(i), b.leaf_ref(refs - 1));
+  const size_t refs = b.leaf_ref_count();
+  EXPECT_EQ(b.leaf_records.size(), code_bytes ? (code_bytes + 4) * refs + kLeafCodePadding : 0u);
+  // The paper's references end in kLeafRefPadding copies of the last (none without leaves).
+  if (c.leaf == "refs")
+    for (size_t i = refs; i < b.leaf_refs.size(); ++i) EXPECT_EQ(b.leaf_refs[i], b.leaf_refs[refs - 1]);
   EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
   // The curves in leaf order: a permutation of the model's, first reached in
   // leaf order.
@@ -122,12 +125,17 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
     EXPECT_EQ((*b.curves)[i].cp[0], (*s.curves)[b.curve_ids[i]].cp[0]);
     EXPECT_EQ((*b.curves)[i].cp[3], (*s.curves)[b.curve_ids[i]].cp[3]);
   }
-  uint64_t next = 0;
-  for (uint64_t i = 0; i < b.leaf_ref_count(); ++i) {
-    const SegmentRef ref = b.leaf_ref(i);
-    ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
-    if (ref.curve() == next) ++next;
+  uint64_t next = 0, first = 0;
+  for (NodeRef leaf : test::leaves_in_array_order(b)) {
+    EXPECT_EQ(leaf.leaf_first(), first) << "the leaves' references are one run, leaf after leaf";
+    first = leaf.leaf_first() + leaf.leaf_count();
+    for (unsigned k = 0; k < leaf.leaf_count(); ++k) {
+      const SegmentRef ref = b.leaf_ref(leaf, k);
+      ASSERT_LE(ref.curve(), next) << "a curve stored before the leaves reach it";
+      if (ref.curve() == next) ++next;
+    }
   }
+  EXPECT_EQ(first, b.leaf_ref_count());
   EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
   EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size() + b.obb4_nodes.size());
   EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size() + b.framed_quant_nodes.size());

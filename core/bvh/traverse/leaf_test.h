@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstring>
 
 #include "core/bvh/bvh.h"
 #include "core/bvh/leaf_boxes.h"
@@ -23,13 +24,16 @@ namespace hb::detail {
 template <bool Count, bool Simd, LeafLayout Leaf, int W, bool Cull = true>
 struct LeafTest {
   static constexpr bool Boxes = Leaf != LeafLayout::refs;
+  static constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
+  static constexpr unsigned kRecordBytes = leaf_record_bytes(Leaf);
   const BvhOf<W>& bvh;
-  const LeafRefOf<Leaf>* leaf_refs;
+  const SegmentRef* leaf_refs;  ///< the paper's leaves
+  const uint8_t* records;       ///< boxed leaves
   const Curve* curves;
   unsigned largest_leaf;
 
   explicit LeafTest(const BvhOf<W>& b)
-      : bvh(b), leaf_refs(NodePrefetch<W, Leaf>::leaf_refs(b)), curves(b.curves->data()),
+      : bvh(b), leaf_refs(b.leaf_refs.data()), records(b.leaf_records.data()), curves(b.curves->data()),
         largest_leaf(b.largest_leaf) {}
 
   /// The leaf `ref`; `frame` is a boxed leaf's ray in its box (unused by the
@@ -40,10 +44,26 @@ struct LeafTest {
       ++counters.visits_leaf;
       counters.segment_tests += ref.leaf_count();
     }
-    const LeafRefOf<Leaf>* refs = leaf_refs + ref.leaf_first();
     const unsigned count = ref.leaf_count();
+    // A boxed leaf's record: its 32-bit references (at any byte, so read by
+    // memcpy), then its codes.
+    const uint8_t* refs32 = nullptr;
+    const uint8_t* codes = nullptr;
+    if constexpr (Boxes) {
+      refs32 = records + kRecordBytes * ref.leaf_first();
+      codes = refs32 + sizeof(SegmentRef32) * count;
+    }
+    auto ref_at = [&](unsigned k) __attribute__((always_inline)) {
+      if constexpr (Boxes) {
+        SegmentRef32 s;
+        std::memcpy(&s, refs32 + sizeof s * k, sizeof s);
+        return s.ref();
+      } else {
+        return leaf_refs[ref.leaf_first() + k];
+      }
+    };
     auto test = [&](unsigned k) __attribute__((always_inline)) {
-      const SegmentRef own = refs[k].ref();
+      const SegmentRef own = ref_at(k);
       const RayCurve rc = to_ray_space(r, curves[own.curve()]);
       // The hull cull, except behind oriented leaf boxes, which leave it
       // too little to cull to pay for itself.
@@ -55,13 +75,31 @@ struct LeafTest {
     };
     // All the leaf's curves asked for at once, so that their loads overlap
     // the test of its boxes (boxed leaves) or of the curves before them.
-    // A fixed number, 4, 8 or 16, as the hierarchy's largest leaf needs,
-    // and so past the leaf's own references into the next leaf's (or the
-    // padding after the last, kLeafRefPadding): a loop of the leaf's own
-    // count mispredicts its exit, one of a count known only at run time
-    // is not unrolled, and clamping the index to the leaf costs a little.
+    // A fixed number, 4, 8 or 16, as the hierarchy's largest leaf needs: a
+    // loop of the leaf's own count mispredicts its exit, and one of a count
+    // known only at run time is not unrolled. The paper's leaves read past
+    // their own references into the next leaf's (or the padding after the
+    // last, kLeafRefPadding); past a boxed leaf's lie its codes, so its
+    // loads leave those lanes out (curve 0 is asked for instead).
     auto prefetch_curves = [&]<unsigned N>() __attribute__((always_inline)) {
-      for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + refs[k].curve());
+      if constexpr (Boxes) {
+        alignas(32) uint32_t curve[16];
+#if defined(__AVX2__)
+        const __m256i n = _mm256_set1_epi32(int(count));
+        for (unsigned h = 0; h < (N + 7) / 8; ++h) {
+          const __m256i lane = _mm256_setr_epi32(8 * h, 8 * h + 1, 8 * h + 2, 8 * h + 3, 8 * h + 4, 8 * h + 5,
+                                                 8 * h + 6, 8 * h + 7);
+          const __m256i v = _mm256_maskload_epi32(reinterpret_cast<const int*>(refs32) + 8 * h,
+                                                  _mm256_cmpgt_epi32(n, lane));
+          _mm256_store_si256(reinterpret_cast<__m256i*>(curve) + h, _mm256_srli_epi32(v, 5));
+        }
+#else
+        for (unsigned k = 0; k < N; ++k) curve[k] = k < count ? uint32_t(ref_at(k).curve()) : 0;
+#endif
+        for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + curve[k]);
+      } else {
+        for (unsigned k = 0; k < N; ++k) __builtin_prefetch(curves + leaf_refs[ref.leaf_first() + k].curve());
+      }
     };
     if (largest_leaf > 8) prefetch_curves.template operator()<16>();
     else if (largest_leaf > 4) prefetch_curves.template operator()<8>();
@@ -72,8 +110,6 @@ struct LeafTest {
       // segment of the leaf culls the rest, as it culls the stack's farther
       // entries). In the leaf's order: testing the nearest box first costs
       // more in mispredicted choices than it saves (docs/performance.md).
-      constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
-      const uint8_t* codes = bvh.leaf_boxes.data() + kCodeBytes * ref.leaf_first();
       alignas(32) float entry[16];
       const unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
       for (unsigned m = todo; m; m &= m - 1) {

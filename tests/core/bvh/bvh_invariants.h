@@ -47,7 +47,7 @@ class BvhChecker {
   void collect(NodeRef ref, std::vector<SegmentRef>& out) const {
     switch (ref.type()) {
       case NodeType::leaf:
-        for (unsigned k = 0; k < ref.leaf_count(); ++k) out.push_back(bvh_.leaf_ref(ref.leaf_first() + k));
+        for (unsigned k = 0; k < ref.leaf_count(); ++k) out.push_back(bvh_.leaf_ref(ref, k));
         return;
       case NodeType::aabb:
         for (NodeRef c : bvh_.aabb_nodes[ref.index()].child) collect(c, out);
@@ -137,12 +137,17 @@ class BvhChecker {
         if (ref.leaf_count() > leaf_size_) fail("leaf of " + std::to_string(ref.leaf_count()) + " primitives");
         if (ref.leaf_count() > bvh_.largest_leaf)
           fail("leaf of " + std::to_string(ref.leaf_count()) + " references, beyond largest_leaf");
-        // Traversal's prefetch reads 16 references from a leaf's first at most.
-        if (ref.leaf_first() + 1 + kLeafRefPadding > bvh_.leaf_ref_count())
+        // Traversal's prefetch reads 16 references from a paper's leaf's first
+        // at most; a boxed leaf's record, its own.
+        if (bvh_.leaf_records.empty() && ref.leaf_first() + 1 + kLeafRefPadding > bvh_.leaf_refs.size())
           fail("a leaf's prefetch would read past the references' padding");
+        if (!bvh_.leaf_records.empty() &&
+            leaf_record_bytes(bvh_.leaf_layout) * (ref.leaf_first() + ref.leaf_count()) + kLeafCodePadding >
+                bvh_.leaf_records.size())
+          fail("a leaf's record ends past the records' padding");
         rep_.largest_leaf = std::max(rep_.largest_leaf, ref.leaf_count());
         for (unsigned k = 0; k < ref.leaf_count(); ++k) {
-          const SegmentRef r = bvh_.leaf_ref(ref.leaf_first() + k);
+          const SegmentRef r = bvh_.leaf_ref(ref, k);
           rep_.leaf_prims.push_back(r.with_curve(bvh_.model_curve(uint32_t(r.curve()))).bits);
         }
         return;
@@ -225,6 +230,28 @@ template <int W>
   auto f = ::testing::AssertionFailure();
   for (const std::string& e : rep.errors) f << e << "\n";
   return f;
+}
+
+/// Every leaf of the hierarchy (each is the child of one node, or the root),
+/// in the order of its references in the leaf arrays.
+template <int W>
+std::vector<NodeRef> leaves_in_array_order(const BvhOf<W>& bvh) {
+  std::vector<NodeRef> leaves;
+  auto add = [&](const auto& nodes) {
+    for (const auto& n : nodes)
+      for (NodeRef c : n.child)
+        if (c.type() == NodeType::leaf) leaves.push_back(c);
+  };
+  add(bvh.aabb_nodes);
+  add(bvh.obb_nodes);
+  add(bvh.obb4_nodes);
+  add(bvh.quant_nodes);
+  for (const auto& n : bvh.framed_quant_nodes)
+    for (NodeRef c : n.q.child)
+      if (c.type() == NodeType::leaf) leaves.push_back(c);
+  if (bvh.root.type() == NodeType::leaf) leaves.push_back(bvh.root);
+  std::sort(leaves.begin(), leaves.end(), [](NodeRef a, NodeRef b) { return a.leaf_first() < b.leaf_first(); });
+  return leaves;
 }
 
 }  // namespace hb::test

@@ -67,9 +67,9 @@ TEST(HugePages, AHierarchyKeepsItsHash) {
   Rng rng(9);
   Bvh8 bvh;
   bvh.framed_quant_nodes.resize(3 * kHuge / sizeof(FramedQuantNode<8>));
-  bvh.leaf_boxes.resize(5 * kHuge + 77);
-  for (uint8_t& b : bvh.leaf_boxes) b = uint8_t(rng.next_u32());
-  bvh.leaf_refs32.resize(kHuge);
+  bvh.leaf_records.resize(5 * kHuge + 77);
+  for (uint8_t& b : bvh.leaf_records) b = uint8_t(rng.next_u32());
+  bvh.leaf_refs.resize(kHuge);
   auto curves = std::make_shared<std::vector<Curve>>(3 * kHuge / sizeof(Curve));
   for (Curve& c : *curves) c = test::random_curve(rng);
   bvh.curves = curves;
