@@ -42,6 +42,14 @@ static_assert(leaf_code_bytes(LeafLayout::boxes) == 6 && leaf_code_bytes(LeafLay
 inline constexpr unsigned leaf_record_bytes(LeafLayout l) {
   return l == LeafLayout::refs ? 0 : leaf_code_bytes(l) + unsigned(sizeof(SegmentRef32));
 }
+/// Where boxed leaf `leaf`'s record begins in BvhOf::leaf_records (its
+/// references), and where its codes begin, after them.
+inline constexpr uint64_t leaf_record_offset(LeafLayout l, NodeRef leaf) {
+  return uint64_t(leaf_record_bytes(l)) * leaf.leaf_first();
+}
+inline constexpr uint64_t leaf_codes_offset(LeafLayout l, NodeRef leaf) {
+  return leaf_record_offset(l, leaf) + sizeof(SegmentRef32) * leaf.leaf_count();
+}
 /// Whether a leaf layout's boxes are oriented (its test takes the ray's
 /// direction in the grid, not its inverse).
 inline constexpr bool oriented_leaf(LeafLayout l) { return l == LeafLayout::obbs || l == LeafLayout::axis_obbs; }
@@ -106,7 +114,7 @@ struct BvhOf {
   SegmentRef leaf_ref(NodeRef leaf, unsigned k) const {
     if (leaf_records.empty()) return leaf_refs[leaf.leaf_first() + k];
     SegmentRef32 r;
-    std::memcpy(&r, leaf_records.data() + leaf_record_bytes(leaf_layout) * leaf.leaf_first() + sizeof r * k, sizeof r);
+    std::memcpy(&r, leaf_records.data() + leaf_record_offset(leaf_layout, leaf) + sizeof r * k, sizeof r);
     return r.ref();
   }
   /// Segment references the leaves hold, padding not counted.

@@ -166,7 +166,7 @@ class Writer {
       const unsigned bytes = leaf_record_bytes(layout_.leaf);
       bvh_.leaf_records.resize(bytes * (first + c.count));
       const auto refs = std::span(bvh_.leaf_refs).subspan(first, c.count);
-      uint8_t* out = bvh_.leaf_records.data() + bytes * first + sizeof(SegmentRef32) * c.count;
+      uint8_t* out = bvh_.leaf_records.data() + leaf_codes_offset(layout_.leaf, leaf);
       if (layout_.leaf == LeafLayout::boxes) encode_leaf_boxes(curves_, refs, frame, out);
       else if (layout_.leaf == LeafLayout::axis_obbs) encode_leaf_axis_obbs(curves_, refs, frame, out);
       else encode_leaf_obbs(curves_, refs, frame, out);
@@ -236,11 +236,10 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
       throw Error("boxed leaves store 32-bit segment references, for at most " +
                   std::to_string(SegmentRef32::kCurveLimit) + " curves; this model has " +
                   std::to_string(bvh.curves->size()));
-    const unsigned record = leaf_record_bytes(layout.leaf);
     for (NodeRef leaf : boxed_leaves)
       for (unsigned k = 0; k < leaf.leaf_count(); ++k) {
         const SegmentRef32 r = SegmentRef32::from(bvh.leaf_refs[leaf.leaf_first() + k]);
-        std::memcpy(bvh.leaf_records.data() + record * leaf.leaf_first() + sizeof r * k, &r, sizeof r);
+        std::memcpy(bvh.leaf_records.data() + leaf_record_offset(layout.leaf, leaf) + sizeof r * k, &r, sizeof r);
       }
     std::vector<SegmentRef>().swap(bvh.leaf_refs);  // its allocation freed, not only emptied
   }

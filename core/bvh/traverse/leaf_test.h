@@ -24,8 +24,6 @@ namespace hb::detail {
 template <bool Count, bool Simd, LeafLayout Leaf, int W, bool Cull = true>
 struct LeafTest {
   static constexpr bool Boxes = Leaf != LeafLayout::refs;
-  static constexpr unsigned kCodeBytes = leaf_code_bytes(Leaf);
-  static constexpr unsigned kRecordBytes = leaf_record_bytes(Leaf);
   const BvhOf<W>& bvh;
   const SegmentRef* leaf_refs;  ///< the paper's leaves
   const uint8_t* records;       ///< boxed leaves
@@ -50,8 +48,8 @@ struct LeafTest {
     const uint8_t* refs32 = nullptr;
     const uint8_t* codes = nullptr;
     if constexpr (Boxes) {
-      refs32 = records + kRecordBytes * ref.leaf_first();
-      codes = refs32 + sizeof(SegmentRef32) * count;
+      refs32 = records + leaf_record_offset(Leaf, ref);
+      codes = refs32 + sizeof(SegmentRef32) * count;  // leaf_codes_offset, from what is at hand
     }
     auto ref_at = [&](unsigned k) __attribute__((always_inline)) {
       if constexpr (Boxes) {
