@@ -6,6 +6,8 @@
 // at compile time this falls back to the scalar test.
 #pragma once
 
+#include <limits>
+
 #include "core/intersect/line_pieces.h"
 
 #if defined(__AVX2__)
@@ -89,18 +91,22 @@ inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) 
                                                     _mm256_cmp_ps(t, _mm256_set1_ps(r.ray.tfar), _CMP_LE_OQ)));
     __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(count - k0)), lane);
     ok = _mm256_and_ps(ok, _mm256_castsi256_ps(live));
-    int mask = _mm256_movemask_ps(ok);
+    // Pieces behind the hit so far cannot replace it: left out here, so most
+    // steps end at this one test.
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(t, _mm256_set1_ps(hit.t), _CMP_LE_OQ));
+    const int mask = _mm256_movemask_ps(ok);
     if (!mask) continue;
     // The scalar loop keeps the first of the closest pieces: the smallest t,
-    // lowest lane among equals, if it is closer than the hit so far.
+    // lowest lane among equals (found without a branch a lane), if it is
+    // closer than the hit so far (a tie at hit.t goes by curve).
+    __m256 tmin = _mm256_blendv_ps(_mm256_set1_ps(std::numeric_limits<float>::infinity()), t, ok);
+    tmin = _mm256_min_ps(tmin, _mm256_permute2f128_ps(tmin, tmin, 1));
+    tmin = _mm256_min_ps(tmin, _mm256_permute_ps(tmin, 0b01001110));
+    tmin = _mm256_min_ps(tmin, _mm256_permute_ps(tmin, 0b10110001));
+    const int best = __builtin_ctz(_mm256_movemask_ps(_mm256_and_ps(ok, _mm256_cmp_ps(t, tmin, _CMP_EQ_OQ))));
     alignas(32) float ts[8], vs[8];
     _mm256_store_ps(ts, t);
     _mm256_store_ps(vs, v);
-    int best = -1;
-    for (int m = mask; m; m &= m - 1) {
-      int j = __builtin_ctz(m);
-      if (best < 0 || ts[j] < ts[best]) best = j;
-    }
     if (closer(ts[best], curve, hit)) {
       hit.t = ts[best];
       hit.curve = curve;

@@ -3,7 +3,6 @@
 // order.
 #pragma once
 
-#include <algorithm>
 #include <bit>
 #include <cstdint>
 
@@ -20,13 +19,16 @@ inline uint64_t entry_key(float entry, int i) {
   return uint64_t(ordered) << 32 | uint32_t(i);
 }
 /// Keys in ascending order by a sorting network (for 4 and 8 keys; a fixed
-/// sequence of compare-exchanges, without branches to mispredict).
+/// sequence of compare-exchanges, without branches to mispredict). The swap
+/// is a mask: GCC compiles std::min and std::max of two keys to a compare
+/// and a conditional jump, which mispredicts on random entry distances.
 template <int N>
 [[gnu::always_inline]] inline void sort_keys(uint64_t (&k)[N]) {
   static_assert(N == 4 || N == 8);
   auto cx = [&](int i, int j) __attribute__((always_inline)) {
     const uint64_t a = k[i], b = k[j];
-    k[i] = std::min(a, b), k[j] = std::max(a, b);
+    const uint64_t swap = (a ^ b) & (uint64_t(0) - uint64_t(b < a));
+    k[i] = a ^ swap, k[j] = b ^ swap;
   };
   if constexpr (N == 4) {
     cx(0, 1), cx(2, 3), cx(0, 2), cx(1, 3), cx(1, 2);
