@@ -1,9 +1,9 @@
 // The line-piece test, eight pieces at once (AVX): the paper's 2^L = 8 pieces
 // of a whole curve at L = 3 fill one register. Every lane performs exactly the
 // operations of the scalar intersect_piece (line_pieces.h), in the same order,
-// with the same min/max argument order, so hits are bit-identical to the
-// scalar reference (tests/core/intersect/line_pieces_test.cpp checks it). Without AVX2
-// at compile time this falls back to the scalar test.
+// with the same min/max argument order, and keeps the same piece, so hits are
+// bit-identical to the scalar reference (tests/core/intersect/line_pieces_test.cpp
+// checks it). Without AVX2 at compile time this falls back to the scalar test.
 #pragma once
 
 #include <limits>
@@ -91,14 +91,14 @@ inline __m256 eval8(const float* p, __m256 w0, __m256 w1, __m256 w2, __m256 w3) 
                                                     _mm256_cmp_ps(t, _mm256_set1_ps(r.ray.tfar), _CMP_LE_OQ)));
     __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(count - k0)), lane);
     ok = _mm256_and_ps(ok, _mm256_castsi256_ps(live));
-    // Pieces behind the hit so far cannot replace it: left out here, so most
-    // steps end at this one test.
+    // Pieces farther than the hit so far cannot replace it (at its t a tie goes
+    // by curve index, so those stay); steps with only farther hits end here.
     ok = _mm256_and_ps(ok, _mm256_cmp_ps(t, _mm256_set1_ps(hit.t), _CMP_LE_OQ));
     const int mask = _mm256_movemask_ps(ok);
     if (!mask) continue;
-    // The scalar loop keeps the first of the closest pieces: the smallest t,
-    // lowest lane among equals (found without a branch a lane), if it is
-    // closer than the hit so far (a tie at hit.t goes by curve).
+    // intersect_segment's loop keeps the first of the closest pieces: the
+    // smallest t, the lowest lane among equals (without a branch per lane),
+    // if it is closer than the hit so far.
     __m256 tmin = _mm256_blendv_ps(_mm256_set1_ps(std::numeric_limits<float>::infinity()), t, ok);
     tmin = _mm256_min_ps(tmin, _mm256_permute2f128_ps(tmin, tmin, 1));
     tmin = _mm256_min_ps(tmin, _mm256_permute_ps(tmin, 0b01001110));

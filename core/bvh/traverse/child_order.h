@@ -20,8 +20,8 @@ inline uint64_t entry_key(float entry, int i) {
 }
 /// Keys in ascending order by a sorting network (for 4 and 8 keys; a fixed
 /// sequence of compare-exchanges, without branches to mispredict). The swap
-/// is a mask: GCC compiles std::min and std::max of two keys to a compare
-/// and a conditional jump, which mispredicts on random entry distances.
+/// is a mask: GCC 12 at -O3 compiles std::min and std::max of two keys to a
+/// compare and a conditional jump, which mispredicts on random distances.
 template <int N>
 [[gnu::always_inline]] inline void sort_keys(uint64_t (&k)[N]) {
   static_assert(N == 4 || N == 8);
@@ -42,7 +42,7 @@ template <int N>
 /// makes the nearest the next node (go_to(c)); false when none was found.
 /// One or two children, the most common cases, go without the sort; three or
 /// more by a sorting network of 4 keys, or of 8 at width 8 (keys past f.n the
-/// largest), which has no comparisons to mispredict.
+/// largest), which has no branches to mispredict.
 template <int W, class Push, class GoTo>
 [[gnu::always_inline]] inline bool order_children(const Found<W>& f, Push&& push, GoTo&& go_to) {
   if (f.n == 1) {

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 
 #include "core/intersect/brute_force.h"
 #include "core/intersect/line_pieces.h"
+#include "core/intersect/line_pieces_simd.h"
 #include "tests/test_util.h"
 
 namespace hb {
@@ -103,6 +105,73 @@ TEST(LinePieces, SseRaySpaceTransformEqualsTheScalarOneBitForBit) {
       ASSERT_EQ(std::bit_cast<uint32_t>(a.w[i]), std::bit_cast<uint32_t>(b.w[i])) << trial;
     }
   }
+}
+
+/// Both piece tests of one segment from the same incoming hit, compared bit for bit.
+void expect_same_piece_hits(const RayPrecomp& r, const Curve& c, SegmentRef seg, unsigned L, Hit in,
+                            const char* what) {
+  Hit scalar = in, simd = in;
+  EXPECT_EQ(intersect_segment(r, c, seg, L, scalar), intersect_segment_simd(r, c, seg, L, simd)) << what;
+  EXPECT_EQ(scalar.curve, simd.curve) << what;
+  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.t), std::bit_cast<uint32_t>(simd.t)) << what;
+  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.u), std::bit_cast<uint32_t>(simd.u)) << what;
+}
+
+TEST(LinePieces, SimdKeepsTheScalarHitBitForBit) {
+  // Every level and piece count (1 to 32 pieces, up to four 8-lane steps), from no hit, from
+  // a hit nearer or farther, and from a tie at the same t with a lower or a higher curve.
+  Rng rng(31);
+  const std::vector<Ray> rays = test::random_rays(200, 37, 2.0f);
+  for (int i = 0; i < 40; ++i) {
+    const Curve c = test::random_curve(rng);
+    for (unsigned L = 3; L <= kMaxPieceLevel; ++L)
+      for (const Ray& ray : rays) {
+        const RayPrecomp r(ray);
+        for (unsigned s = 0; s <= 3; ++s)
+          for (unsigned d = 0; d < (1u << s); ++d) {
+            const SegmentRef seg = SegmentRef::make(7, s, d);
+            Hit first;
+            intersect_segment(r, c, seg, L, first);
+            expect_same_piece_hits(r, c, seg, L, Hit{}, "no hit before");
+            if (!first.valid()) continue;
+            expect_same_piece_hits(r, c, seg, L, Hit{first.t * 0.5f, 3, 0.5f}, "a nearer hit");
+            expect_same_piece_hits(r, c, seg, L, Hit{std::nextafter(first.t, 1e30f), 9, 0.5f}, "a farther hit");
+            expect_same_piece_hits(r, c, seg, L, Hit{first.t, 3, 0.5f}, "a tie, lower curve");
+            expect_same_piece_hits(r, c, seg, L, Hit{first.t, 9, 0.5f}, "a tie, higher curve");
+          }
+      }
+  }
+}
+
+TEST(LinePieces, SimdKeepsTheFirstOfPiecesAtTheSameDistance) {
+  // A thick straight curve across the ray at constant depth: every piece the ray passes
+  // within the radius hits at the same t, and the first of them (the smallest u) is kept.
+  const Curve c = straight_x(0.6f);
+  const RayPrecomp r(Ray{{0.05f, 0, 5}, {0, 0, -1}});
+  for (unsigned L = 3; L <= kMaxPieceLevel; ++L) {
+    Hit scalar, simd;
+    intersect_curve(r, c, 0, L, scalar);
+    intersect_segment_simd(r, c, SegmentRef::make(0, 0, 0), L, simd);
+    ASSERT_TRUE(scalar.valid());
+    EXPECT_FLOAT_EQ(scalar.t, 5.0f);
+    EXPECT_LT(scalar.u, 0.5f) << "the first piece within the radius, left of the ray";
+    EXPECT_EQ(std::bit_cast<uint32_t>(scalar.u), std::bit_cast<uint32_t>(simd.u)) << "L " << L;
+    EXPECT_EQ(std::bit_cast<uint32_t>(scalar.t), std::bit_cast<uint32_t>(simd.t)) << "L " << L;
+  }
+}
+
+TEST(LinePieces, SimdKeepsTheFirstPieceOfABall) {
+  // A curve of zero length: all 32 pieces at L = 5 (four 8-lane steps) hit at the same t, and
+  // the first piece's (u = 0) is kept.
+  const Curve ball{{Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f)}};
+  const RayPrecomp r(Ray{{0.1f, 0, 5}, {0, 0, -1}});
+  Hit scalar, simd;
+  intersect_segment(r, ball, SegmentRef::make(0, 0, 0), 5, scalar);
+  intersect_segment_simd(r, ball, SegmentRef::make(0, 0, 0), 5, simd);
+  ASSERT_TRUE(scalar.valid());
+  EXPECT_EQ(scalar.u, 0.0f);
+  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.u), std::bit_cast<uint32_t>(simd.u));
+  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.t), std::bit_cast<uint32_t>(simd.t));
 }
 
 TEST(BruteForce, ClosestHitWinsAndTiesGoToTheLowerIndex) {
