@@ -149,14 +149,12 @@ TEST(LinePieces, SimdKeepsTheFirstOfPiecesAtTheSameDistance) {
   const Curve c = straight_x(0.6f);
   const RayPrecomp r(Ray{{0.05f, 0, 5}, {0, 0, -1}});
   for (unsigned L = 3; L <= kMaxPieceLevel; ++L) {
-    Hit scalar, simd;
+    Hit scalar;
     intersect_curve(r, c, 0, L, scalar);
-    intersect_segment_simd(r, c, SegmentRef::make(0, 0, 0), L, simd);
     ASSERT_TRUE(scalar.valid());
     EXPECT_FLOAT_EQ(scalar.t, 5.0f);
     EXPECT_LT(scalar.u, 0.5f) << "the first piece within the radius, left of the ray";
-    EXPECT_EQ(std::bit_cast<uint32_t>(scalar.u), std::bit_cast<uint32_t>(simd.u)) << "L " << L;
-    EXPECT_EQ(std::bit_cast<uint32_t>(scalar.t), std::bit_cast<uint32_t>(simd.t)) << "L " << L;
+    expect_same_piece_hits(r, c, SegmentRef::make(0, 0, 0), L, Hit{}, "a thick curve across the ray");
   }
 }
 
@@ -165,13 +163,11 @@ TEST(LinePieces, SimdKeepsTheFirstPieceOfABall) {
   // the first piece's (u = 0) is kept.
   const Curve ball{{Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f), Vec4f(0, 0, 0, 0.3f)}};
   const RayPrecomp r(Ray{{0.1f, 0, 5}, {0, 0, -1}});
-  Hit scalar, simd;
+  Hit scalar;
   intersect_segment(r, ball, SegmentRef::make(0, 0, 0), 5, scalar);
-  intersect_segment_simd(r, ball, SegmentRef::make(0, 0, 0), 5, simd);
   ASSERT_TRUE(scalar.valid());
   EXPECT_EQ(scalar.u, 0.0f);
-  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.u), std::bit_cast<uint32_t>(simd.u));
-  EXPECT_EQ(std::bit_cast<uint32_t>(scalar.t), std::bit_cast<uint32_t>(simd.t));
+  expect_same_piece_hits(r, ball, SegmentRef::make(0, 0, 0), 5, Hit{}, "a ball");
 }
 
 TEST(BruteForce, ClosestHitWinsAndTiesGoToTheLowerIndex) {
