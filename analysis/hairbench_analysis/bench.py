@@ -3,6 +3,8 @@
 1. Speed at no more memory: Quant(Bθ) at its best θ and configuration reaches >= 1.3x embree's
    MRPS on every model, both ray kinds, with mem_total no larger than embree's (where the sweep
    fitted Quant(Bθ) builds to embree's memory or a share of it, fit_memory_of: embree, only those).
+   θ → ∞ counts too: Quant(B) (quant-b, the input curves not pre-subdivided) in any configuration,
+   for on straight real strands subdividing costs more than it culls.
 2. Memory at no less speed: on every model one configuration of ours (any variant, θ, leaf and
    width) within 0.7x embree's mem_total matches embree's MRPS (>= 1.0x) on both ray kinds.
 3. The mechanism: L2 misses per ray at or below embree's on the curly and fur models'
@@ -33,7 +35,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .results import EMBREE, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, fit_budget
+from .results import EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, fit_budget
 
 QUANT_OVER_EMBREE = 1.3
 MEMORY_SHARE = 0.7
@@ -101,12 +103,18 @@ def _best_quant(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[
     """Target 1's choice: the Quant(Bθ) row (any θ and configuration) within embree's memory with
     the best ratio to embree, or None when no θ fits. Where the sweep fitted Quant(Bθ) builds to
     embree's memory or a share of it (fit_memory_of embree, 0.7*embree), only fitted rows are
-    chosen from: memory as built, not a θ list's."""
+    chosen from: memory as built, not a θ list's. Quant(B) rows (θ → ∞) within the memory count
+    beside them, when the run has any."""
     q = _mrps(runs_t, m, QUANT_BT, kind, by="base_variant")
     fits = q[q["mem_total"] <= e["mem_total"]]
     fitted = fits["fit_memory_of"].fillna("").astype(str).map(lambda b: fit_budget(b)[1] == EMBREE)
     if fitted.any():
         fits = fits[fitted]
+    try:
+        b = _mrps(runs_t, m, QUANT_B, kind, by="base_variant")
+        fits = pd.concat([fits, b[b["mem_total"] <= e["mem_total"]]])
+    except Missing:
+        pass
     return None if fits.empty else _best_over_embree(fits, e)
 
 
@@ -450,7 +458,7 @@ def cache_table(cache: pd.DataFrame) -> list[str]:
 def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     runs_t, threads = at_threads(res.runs)
     sections = [
-        (f"1. Speed at no more memory: Quant(Bθ) ≥ {QUANT_OVER_EMBREE}x embree within its memory "
+        (f"1. Speed at no more memory: Quant(Bθ), θ up to ∞ (Quant(B)), ≥ {QUANT_OVER_EMBREE}x embree within its memory "
          f"({threads} threads)", target1(runs_t, res.models)),
         (f"2. Memory at no less speed: ≥ {SPEED_AT_LESS_MEMORY}x embree on both ray kinds in ≤ {MEMORY_SHARE}x "
          f"its memory ({threads} threads)", target2(runs_t, res.models)),

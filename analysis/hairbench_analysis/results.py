@@ -23,6 +23,7 @@ MB = 1e6  # bytes; the C++ summary prints MB the same way
 # The registry names the paper's comparisons are made of.
 AABB_B, WOOP_B = "aabb-b", "woop-b"
 AABB_BT, WOOP_BT, QUANT_BT = "aabb-bt", "woop-bt", "quant-bt"
+QUANT_B = "quant-b"  # Quant(B): the Quant policy and layout over the input curves, θ → ∞
 EMBREE = "embree"
 BT_TRIO = (AABB_BT, WOOP_BT, QUANT_BT)  # Table 1's three hierarchies over Bθ
 RAY_KINDS = ("coherent", "incoherent")

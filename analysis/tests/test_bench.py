@@ -350,3 +350,27 @@ def test_structure_table_shows_the_chosen_builds_and_embrees_statistics(tmp_path
     assert c[8:] == [f"{(q['mem_total'] - q['mem_curves']) / 1e6:.1f} MB", f"{q['mem_curves'] / 1e6:.1f} MB"], quant
     embree = next(line for line in table[table.index(quant):] if "embree (its own build statistics)" in line)
     assert cells(embree)[4] == "", "embree has no quantized nodes: " + embree
+
+
+def test_quant_b_counts_as_quant_at_theta_infinity(tmp_path):
+    # Quant(B) beside the fitted Quant(Bθ) rows: at twice θ 0.06's speed within embree's memory it
+    # is target 1's choice (straight real strands, where subdividing does not pay); over embree's
+    # memory it is not, and the θ row stands.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    b = rows[(rows["variant"] == "quant-bt") & (rows["theta"] == 0.06)].copy()
+    b["variant"] = b["base_variant"] = "quant-b"
+    b["theta"] = float("nan")
+    b["mrps"] *= 2
+    b["seconds"] /= 2
+
+    def report_at(mem: float) -> str:
+        b["mem_total"] = mem
+        pd.concat([rows, b]).to_csv(run / "results.csv", index=False)
+        return bench.report(load(run))
+
+    text = report_at(60e6)
+    assert "curly-t coherent: quant-b 30.00 MRPS (60.00 MB) vs embree 12.00 MRPS (90.00 MB): 2.50x" in text, text
+    text = report_at(95e6)
+    assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB)" in text, text
