@@ -43,10 +43,26 @@ uint64_t TraceResult::hit_count() const {
 
 namespace {
 
-double timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hits) {
+struct Pass {
+  double seconds;  ///< of one trace
+  unsigned traces;
+};
+
+Pass timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hits, double min_seconds) {
   auto t0 = std::chrono::steady_clock::now();
-  v.trace(rays, hits);
-  return seconds_since(t0);
+  unsigned n = 0;
+  double s = 0;
+  do {
+    v.trace(rays, hits);
+    ++n;
+    s = seconds_since(t0);
+  } while (s < min_seconds);
+  return {s / n, n};
+}
+
+void record(TraceResult& r, Pass p) {
+  r.seconds.push_back(p.seconds);
+  r.traces.push_back(p.traces);
 }
 
 /// About a millisecond of untimed work on every thread the pass may use. In an
@@ -64,38 +80,39 @@ void ready_workers(unsigned threads) {
 
 }  // namespace
 
-TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions) {
+TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, const PassTiming& t) {
   TraceResult r;
   r.hits.resize(rays.size());
-  for (unsigned i = 0; i < warmup; ++i) v.trace(rays, r.hits);
-  for (unsigned i = 0; i < repetitions; ++i) r.seconds.push_back(timed_pass(v, rays, r.hits));
+  for (unsigned i = 0; i < t.warmup; ++i) v.trace(rays, r.hits);
+  for (unsigned i = 0; i < t.repetitions; ++i) record(r, timed_pass(v, rays, r.hits, t.min_pass_seconds));
   r.counters = v.trace_counted(rays, r.hits);
   return r;
 }
 
-std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
-                                                unsigned repetitions, std::span<const unsigned> threads,
-                                                PairedSeries* paired) {
+std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, const PassTiming& t,
+                                                std::span<const unsigned> threads, PairedSeries* paired) {
   std::vector<TraceResult> out(threads.size());
   std::vector<Hit> paired_hits(paired ? rays.size() : 0);
   if (paired) paired->seconds.assign(threads.size(), {});
   for (size_t k = 0; k < threads.size(); ++k) {
     out[k].hits.resize(rays.size());
     with_threads(threads[k], [&] {
-      for (unsigned i = 0; i < warmup; ++i) v.trace(rays, out[k].hits);
+      for (unsigned i = 0; i < t.warmup; ++i) v.trace(rays, out[k].hits);
       if (paired)
-        for (unsigned i = 0; i < warmup; ++i) paired->variant->trace(rays, paired_hits);
+        for (unsigned i = 0; i < t.warmup; ++i) paired->variant->trace(rays, paired_hits);
     });
   }
-  for (unsigned i = 0; i < repetitions; ++i)
+  const double min = t.min_pass_seconds;
+  for (unsigned i = 0; i < t.repetitions; ++i)
     for (size_t k = 0; k < threads.size(); ++k)
       with_threads(threads[k], [&] {
         // The pair in turns first and second, so neither always runs after the other.
         ready_workers(threads[k]);
         const bool paired_first = paired && i % 2 == 1;
-        if (paired_first) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
-        out[k].seconds.push_back(timed_pass(v, rays, out[k].hits));
-        if (paired && !paired_first) paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits));
+        auto paired_pass = [&] { paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits, min).seconds); };
+        if (paired_first) paired_pass();
+        record(out[k], timed_pass(v, rays, out[k].hits, min));
+        if (paired && !paired_first) paired_pass();
       });
   for (size_t k = 0; k < threads.size(); ++k)
     with_threads(threads[k], [&] { out[k].counters = v.trace_counted(rays, out[k].hits); });
@@ -108,6 +125,7 @@ TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const 
   auto t0 = std::chrono::steady_clock::now();
   brute_force_trace(curves, rays, r.hits, levels);
   r.seconds.push_back(seconds_since(t0));
+  r.traces.push_back(1);
   return r;
 }
 
@@ -145,6 +163,7 @@ nlohmann::json stats_json(const std::string& variant, const VariantParams& p, co
   j["rays"] = rays;
   j["hits"] = r.hit_count();
   j["seconds"] = r.seconds;
+  j["traces"] = r.traces;
   j["mrps"] = r.mrps();
   return j;
 }

@@ -26,18 +26,29 @@ inline constexpr const char* kBruteForce = "brute-force";
 
 struct TraceResult {
   std::vector<Hit> hits;
-  std::vector<double> seconds;                 ///< per timed repetition
+  std::vector<double> seconds;                 ///< of one trace, per timed repetition
+  std::vector<unsigned> traces;                ///< traces of the ray set in each timed repetition
   std::optional<TraversalCounters> counters;   ///< from one counting pass
   double mrps() const;                         ///< median over repetitions
   uint64_t hit_count() const;
 };
 
-/// Times `repetitions` passes of the uncounted kernel (after `warmup` untimed
-/// ones) and runs one counting pass, whose hits are returned.
-TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned warmup, unsigned repetitions);
+/// How a ray set is timed. A timed pass traces it once, or again and again
+/// until the pass has lasted `min_pass_seconds`; its seconds are those of one
+/// trace (the pass's mean). A pass of a few milliseconds is otherwise at the
+/// mercy of one hiccup of a shared machine (docs/performance.md, 2026-12-23).
+struct PassTiming {
+  unsigned warmup = 0;       ///< untimed passes first
+  unsigned repetitions = 1;  ///< timed passes
+  double min_pass_seconds = 0;
+};
+
+/// Times `t.repetitions` passes of the uncounted kernel (after `t.warmup`
+/// untimed ones) and runs one counting pass, whose hits are returned.
+TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, const PassTiming& t);
 
 /// The same at several thread counts (0 = all cores), one result per count in
-/// their order, with the timed passes interleaved: `warmup` passes at every
+/// their order, with the timed passes interleaved: `t.warmup` passes at every
 /// count, then repetition i at every count before repetition i + 1. A slow
 /// spell of a shared machine then falls on all counts alike, so their ratio
 /// (thread scaling) is not skewed by when each count happened to run.
@@ -45,17 +56,16 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, unsigned war
 /// With `paired`, a second variant is timed beside it: its warmup after v's at
 /// each count, and beside each of v's timed passes one of its own at the same
 /// count, after v's in even repetitions and before it in odd ones (so that
-/// neither always inherits the other's caches), whose seconds go to
-/// paired->seconds[count][repetition]. The
+/// neither always inherits the other's caches) and as long (`t.min_pass_seconds`),
+/// whose seconds go to paired->seconds[count][repetition]. The
 /// ratio of two passes minutes apart carries the machine's drift between
 /// them; of two passes side by side, little of it.
 struct PairedSeries {
   const Variant* variant = nullptr;
   std::vector<std::vector<double>> seconds;  ///< per thread count, per repetition
 };
-std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, unsigned warmup,
-                                                unsigned repetitions, std::span<const unsigned> threads,
-                                                PairedSeries* paired = nullptr);
+std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, const PassTiming& t,
+                                                std::span<const unsigned> threads, PairedSeries* paired = nullptr);
 
 /// Brute force over all curves (timed once).
 TraceResult trace_brute_force(const std::vector<Curve>& curves, std::span<const Ray> rays, unsigned levels);

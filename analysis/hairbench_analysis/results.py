@@ -32,7 +32,7 @@ RAY_KINDS = ("coherent", "incoherent")
 COLUMNS = (
     "model", "style", "curves", "segments", "variant", "base_variant", "theta", "segments_per_curve",
     "fit_memory_of", "ray_kind", "rays",
-    "threads", "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
+    "threads", "rep", "seconds", "traces", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads",
     "build_peak_mem", "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
     "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth", "visits_aabb", "visits_quant",
     "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests", "hits", "hit_rate", "agree_rate",
@@ -41,7 +41,7 @@ COLUMNS = (
 TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "fit_memory_of", "ray_kind", "paired_variant", "bvh_hash",
                 "options", "host")
 # Columns newer than some kept results.csv files: absent, they read as empty.
-LATER_COLUMNS = ("segments_per_curve", "fit_memory_of")
+LATER_COLUMNS = ("segments_per_curve", "fit_memory_of", "traces")
 # What the analysis reads; other columns may be absent.
 REQUIRED = (
     "model", "style", "segments", "variant", "theta", "ray_kind", "threads", "rep", "mrps",

@@ -74,7 +74,7 @@ void add_demo(CLI::App& app) {
           v->build(curves, p);
           double mrps[2], agree = 1.0;
           for (size_t k = 0; k < sets.size(); ++k) {
-            TraceResult r = trace_rays(*v, sets[k].rays, 1, 3);
+            TraceResult r = trace_rays(*v, sets[k].rays, {.warmup = 1, .repetitions = 3});
             mrps[k] = r.mrps();
             Agreement g = agreement(r.hits, sets[k].truth, args->stride);
             // Ours must equal brute force exactly; Embree's ribbons only nearly (hit/miss).

@@ -35,7 +35,8 @@ void add_trace(CLI::App& app) {
     std::string variant, rays, out, stats;
     VariantParams params;
     ThetaArgs theta;
-    unsigned threads = 0, warmup = 0, repetitions = 1;
+    unsigned threads = 0;
+    PassTiming timing;
     /// The variants' own options by key, as given on the command line.
     std::map<std::string, std::string> option_text;
     std::map<std::string, bool> option_flag;
@@ -67,8 +68,15 @@ void add_trace(CLI::App& app) {
   sub->add_option("--rays", args->rays, "ray file from `hairbench rays`")->required();
   sub->add_option("--out", args->out, "hit file: float32 t, uint32 curve index per ray")->required();
   sub->add_option("--stats", args->stats, "write build and trace statistics as JSON here");
-  sub->add_option("--warmup", args->warmup, "untimed passes before timing")->capture_default_str();
-  sub->add_option("--repetitions", args->repetitions, "timed passes (MRPS is their median)")->capture_default_str();
+  sub->add_option("--warmup", args->timing.warmup, "untimed passes before timing")->capture_default_str();
+  sub->add_option("--repetitions", args->timing.repetitions, "timed passes (MRPS is their median)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--min-pass-seconds", args->timing.min_pass_seconds,
+                  "a timed pass traces the rays again until it has lasted this long; its time is that of one "
+                  "trace (the stats' `traces` says how many it took)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   add_threads(*sub, args->threads);
   sub->callback([args, sub] {
     // A variant option goes to the variant when it declares it; one given to
@@ -107,7 +115,7 @@ void add_trace(CLI::App& app) {
       what << " over " << curves->size() << " curves";
       naming_out_of_memory(what.str(), [&] { v->build(curves, p); });
       HB_START_INSTRUMENTATION();  // before trace_rays, whose entry turns collection on
-      result = trace_rays(*v, rays, args->warmup, std::max(1u, args->repetitions));
+      result = trace_rays(*v, rays, args->timing);
     });
     write_hits(args->out, result.hits);
     nlohmann::json j = stats_json(args->variant, p, v ? &v->report() : nullptr, result, rays.size());

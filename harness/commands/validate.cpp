@@ -50,7 +50,7 @@ void add_validate(CLI::App& app) {
         if (info.uses_theta) p.theta = theta;
         std::unique_ptr<Variant> v = info.make();
         v->build(curves, p);
-        hits.push_back(trace_rays(*v, rays, 0, 1).hits);
+        hits.push_back(trace_rays(*v, rays, {.warmup = 0, .repetitions = 1}).hits);
         std::cerr << "traced " << name << "\n";
       }
     });

@@ -24,6 +24,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "threads", "integer list", "[0]", "thread counts to trace with, each a separate row (0 = all cores); their timed passes are interleaved"},
       {"", "warmup", "integer", "1", "untimed passes over a ray set before the timed ones"},
       {"", "repetitions", "integer", "5", "timed passes over a ray set: one results row each"},
+      {"", "min_pass_seconds", "number", "0", "a timed pass traces the ray set again until it has lasted this long; `seconds` and `mrps` are then of one trace, `traces` says how many it took (a pass of a few ms is at the mercy of one hiccup of the machine)"},
       {"", "levels", "integer", "3", "L: each curve or segment is tested as 2^L line pieces"},
       {"", "leaf_size", "integer", "4", "most primitives per BVH leaf (1-16)"},
       {"", "seed", "integer", "1", "seed of the builds' random choices"},
@@ -410,9 +411,14 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
 
   for (uint64_t t : top.get("threads")) c.threads.push_back(unsigned(t));
   if (c.threads.empty()) top.fail("threads", "at least one thread count is needed");
-  c.warmup = unsigned(top.integer("warmup"));
-  c.repetitions = unsigned(top.integer("repetitions"));
-  if (c.repetitions == 0) top.fail("repetitions", "must be at least 1");
+  c.timing.warmup = unsigned(top.integer("warmup"));
+  c.timing.repetitions = unsigned(top.integer("repetitions"));
+  if (c.timing.repetitions == 0) top.fail("repetitions", "must be at least 1");
+  if (json m = top.optional("min_pass_seconds"); !m.is_null()) {
+    c.timing.min_pass_seconds = m.get<double>();
+    if (!(c.timing.min_pass_seconds >= 0 && c.timing.min_pass_seconds <= 60))
+      top.fail("min_pass_seconds", "must be in [0, 60] seconds, got " + m.dump());
+  }
   c.levels = unsigned(top.integer("levels"));
   c.leaf_size = unsigned(top.integer("leaf_size"));
   check_leaf_size(top, c.leaf_size);

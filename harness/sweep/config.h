@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/ray/ray_set.h"
+#include "harness/trace_run.h"
 
 namespace hb {
 
@@ -77,7 +78,8 @@ struct SweepConfig {
   std::vector<VariantConfig> variants;
   std::optional<RayKindConfig> coherent, incoherent;  ///< absent: that kind is not run
   std::vector<unsigned> threads;
-  unsigned warmup = 0, repetitions = 0, levels = 0, leaf_size = 0;
+  PassTiming timing;  ///< warmup, repetitions, min_pass_seconds
+  unsigned levels = 0, leaf_size = 0;
   uint64_t seed = 1;
   std::string reference;  ///< label of the variant the others' hits are compared with
   std::string paired_with;  ///< label of the variant timed beside every other; empty: none

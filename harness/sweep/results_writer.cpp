@@ -16,7 +16,7 @@ namespace hb {
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> cols = {
       "model", "style", "curves", "segments", "variant", "base_variant", "theta", "segments_per_curve", "fit_memory_of", "ray_kind", "rays", "threads",
-      "rep", "seconds", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
+      "rep", "seconds", "traces", "mrps", "paired_variant", "paired_mrps", "build_s", "prim_gen_s", "compress_s", "build_threads", "build_peak_mem",
       "mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh", "mem_total",
       "nodes_aabb", "nodes_quant", "nodes_obb", "leaves", "depth",
       "visits_aabb", "visits_quant", "visits_obb", "visits_leaf", "segment_tests", "segment_loads", "piece_tests",
@@ -26,7 +26,7 @@ const std::vector<std::string>& result_columns() {
 
 namespace {
 /// Columns added after results.csv files were first kept: an older file may lack them.
-const std::set<std::string> kLaterColumns = {"segments_per_curve", "fit_memory_of"};
+const std::set<std::string> kLaterColumns = {"segments_per_curve", "fit_memory_of", "traces"};
 
 size_t column_index(std::string_view column) {
   const auto& cols = result_columns();

@@ -451,7 +451,7 @@ class Runner {
       // The paired_with variant, if any, timed beside every other (not itself).
       PairedSeries paired{run.paired && vc.label != c_.paired_with ? run.paired.get() : nullptr, {}};
       std::vector<TraceResult> results =
-          trace_rays_interleaved(*v, s.rays, c_.warmup, c_.repetitions, counts, paired.variant ? &paired : nullptr);
+          trace_rays_interleaved(*v, s.rays, c_.timing, counts, paired.variant ? &paired : nullptr);
       for (size_t k = 0; k < counts.size(); ++k) {
         const unsigned threads = counts[k];
         const TraceResult& r = results[k];
@@ -464,6 +464,7 @@ class Runner {
           row.set("threads", uint64_t(threads));
           row.set("rep", uint64_t(rep));
           row.set("seconds", r.seconds[rep]);
+          row.set("traces", uint64_t(r.traces[rep]));
           row.set("mrps", mrps_of(s.rays.size(), r.seconds[rep]));
           if (paired.variant) {
             row.set("paired_variant", c_.paired_with);

@@ -39,8 +39,9 @@ std::string error_of(const json& j) {
 TEST(SweepConfig, DefaultsFromTheKeyTable) {
   SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
   EXPECT_EQ(c.name, "test");
-  EXPECT_EQ(c.repetitions, 5u);
-  EXPECT_EQ(c.warmup, 1u);
+  EXPECT_EQ(c.timing.repetitions, 5u);
+  EXPECT_EQ(c.timing.warmup, 1u);
+  EXPECT_EQ(c.timing.min_pass_seconds, 0.0);
   EXPECT_EQ(c.levels, 3u);
   EXPECT_EQ(c.leaf_size, 4u);
   EXPECT_EQ(c.variants[1].leaf_size, 4u);  // the sweep's
@@ -94,6 +95,8 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
       {[](json& j) { j["variants"][1] = {{"name", "quant-bt"}, {"leaf_size", 17}}; }, "variants[1].leaf_size: must be 1-16"},
       {[](json& j) { j["repetitions"] = "5"; }, "repetitions: expected integer"},
       {[](json& j) { j["repetitions"] = 0; }, "repetitions: must be at least 1"},
+      {[](json& j) { j["min_pass_seconds"] = -0.1; }, "min_pass_seconds: must be in [0, 60] seconds, got -0.1"},
+      {[](json& j) { j["min_pass_seconds"] = "1"; }, "min_pass_seconds: expected number"},
       {[](json& j) { j["threads"] = {2, -1}; }, "threads[1]: expected non-negative integers"},
       {[](json& j) { j["rays"] = {{"coherent", {{"width", 0}}}}; }, "rays.coherent: width and height must be at least 1"},
       {[](json& j) { j["rays"] = {{"incoherent", {{"fov", 3}}}}; }, "rays.incoherent.fov: unknown key"},
@@ -181,6 +184,7 @@ TEST(SweepConfig, CameraKeysLeftOutStayOutOfTheAsRunConfig) {
   SweepConfig c = parse_sweep_config(minimal(), "/cfg/test.json");
   for (const json& m : c.as_run["models"])
     for (const char* key : {"up_axis", "front", "camera"}) EXPECT_FALSE(m.contains(key)) << key;
+  EXPECT_FALSE(c.as_run.contains("min_pass_seconds"));  // a top-level key as late
   EXPECT_EQ(c.models[0].camera.up_axis, UpAxis::y);
   EXPECT_FALSE(c.models[0].camera.front || c.models[0].camera.eye || c.models[0].camera.look_at ||
                c.models[0].camera.up);

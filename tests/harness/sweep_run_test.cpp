@@ -72,12 +72,15 @@ TEST(Sweep, PairedWithTimesThatVariantBesideEveryOther) {
   json j = tiny_config(true);
   j["models"].erase(1);
   j["paired_with"] = "embree";
+  j["min_pass_seconds"] = 0.002;
   SweepConfig c = parse_sweep_config(j, dir.str() + "/tiny.json");
   run_sweep(c, {.out_dir = dir.str()});
   std::vector<ResultRow> rows = rows_of(dir.path);
   ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2 * 2 * 2);
   for (const ResultRow& r : rows) {
     SCOPED_TRACE(build_key(r) + " " + r.get("ray_kind") + " " + r.get("threads") + " " + r.get("rep"));
+    // Each pass traced its rays until it had lasted min_pass_seconds; `seconds` is one trace's.
+    EXPECT_GE(std::stod(r.get("seconds")) * std::stod(r.get("traces")), 0.002 * (1 - 1e-6));
     if (r.get("variant") == "embree") {
       EXPECT_EQ(r.get("paired_variant"), "");  // not beside itself
       EXPECT_EQ(r.get("paired_mrps"), "");
@@ -103,6 +106,7 @@ TEST(Sweep, WritesEveryRowWithProvenance) {
     bool over_b = r.get("variant") == "aabb-b" || r.get("variant") == "woop-b" || embree;
     EXPECT_EQ(r.get("theta").empty(), over_b);
     EXPECT_GT(std::stod(r.get("mrps")), 0);
+    EXPECT_EQ(r.get("traces"), "1");  // min_pass_seconds 0: one trace a pass
     EXPECT_GT(std::stoull(r.get("rays")), 0u);
     uint64_t sum = 0;
     for (const char* m : {"mem_aabb", "mem_quant", "mem_obb", "mem_leaf", "mem_curves", "mem_bvh"}) sum += std::stoull(r.get(m));

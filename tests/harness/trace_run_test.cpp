@@ -4,6 +4,8 @@
 
 #include <tbb/global_control.h>
 
+#include <chrono>
+#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -36,11 +38,12 @@ TEST(TraceRun, InterleavedRepetitionsAlternateThreadCountsAfterEveryWarmup) {
   LoggingVariant v;
   std::vector<Ray> rays(3);
   const unsigned counts[] = {2, 1};
-  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 2, 3, counts);
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, {.warmup = 2, .repetitions = 3}, counts);
 
   ASSERT_EQ(r.size(), 2u);
   for (const TraceResult& x : r) {
     EXPECT_EQ(x.seconds.size(), 3u);
+    EXPECT_EQ(x.traces, std::vector<unsigned>(3, 1u));
     EXPECT_EQ(x.hits.size(), rays.size());
     EXPECT_TRUE(x.counters.has_value());
   }
@@ -75,7 +78,7 @@ TEST(TraceRun, APairedVariantRunsBesideEveryPassAtItsCountInTurns) {
   std::vector<Ray> rays(3);
   const unsigned counts[] = {2, 1};
   PairedSeries paired{&e, {}};
-  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 1, 2, counts, &paired);
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, {.warmup = 1, .repetitions = 2}, counts, &paired);
   ASSERT_EQ(paired.seconds.size(), 2u);
   EXPECT_EQ(paired.seconds[0].size(), 2u);
   EXPECT_EQ(paired.seconds[1].size(), 2u);
@@ -91,13 +94,54 @@ TEST(TraceRun, OneCountGivesWhatTheSingleSeriesGives) {
   LoggingVariant v;
   std::vector<Ray> rays(5);
   const unsigned counts[] = {1};
-  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, 1, 4, counts);
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, {.warmup = 1, .repetitions = 4}, counts);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].seconds.size(), 4u);
   const auto interleaved_log = v.log;
   v.log.clear();
-  with_threads(1, [&] { trace_rays(v, rays, 1, 4); });
+  with_threads(1, [&] { trace_rays(v, rays, {.warmup = 1, .repetitions = 4}); });
   EXPECT_EQ(v.log, interleaved_log);
+}
+
+TEST(TraceRun, AMinimumPassDurationRepeatsTheTraceAndTimesOne) {
+  // Each trace sleeps 1 ms, so a pass of at least 20 ms takes up to 20 traces;
+  // how many depends on the machine, what must hold does not.
+  struct Sleeping final : Variant {
+    mutable unsigned traces = 0;
+    void build(std::shared_ptr<const std::vector<Curve>>, const VariantParams&) override {}
+    void trace(std::span<const Ray>, std::span<Hit>) const override {
+      ++traces;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::optional<TraversalCounters> trace_counted(std::span<const Ray>, std::span<Hit>) const override {
+      return TraversalCounters{};
+    }
+    const BuildReport& report() const override { return report_; }
+    BuildReport report_;
+  };
+  Sleeping v, e;
+  std::vector<Ray> rays(2);
+  const unsigned counts[] = {1};
+  const PassTiming t{.warmup = 1, .repetitions = 3, .min_pass_seconds = 0.02};
+  PairedSeries paired{&e, {}};
+  std::vector<TraceResult> r = trace_rays_interleaved(v, rays, t, counts, &paired);
+  ASSERT_EQ(r[0].seconds.size(), 3u);
+  ASSERT_EQ(r[0].traces.size(), 3u);
+  unsigned timed = 0;
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_GE(r[0].traces[i], 1u);
+    EXPECT_GE(r[0].seconds[i] * r[0].traces[i], t.min_pass_seconds);  // the pass lasted the minimum
+    EXPECT_GE(r[0].seconds[i], 0.001);                                 // and its seconds are of one trace
+    EXPECT_GE(paired.seconds[0][i], 0.001);
+    timed += r[0].traces[i];
+  }
+  EXPECT_EQ(v.traces, t.warmup + timed);  // every trace is counted in some pass
+  EXPECT_GT(e.traces, t.warmup + 3u);     // the paired variant's passes last as long
+
+  v.traces = 0;
+  TraceResult once = trace_rays(v, rays, {.warmup = 0, .repetitions = 2, .min_pass_seconds = 0.003});
+  EXPECT_EQ(v.traces, once.traces[0] + once.traces[1]);
+  EXPECT_GE(once.seconds[0] * once.traces[0], 0.003);
 }
 
 }  // namespace
