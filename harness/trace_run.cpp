@@ -52,11 +52,13 @@ Pass timed_pass(const Variant& v, std::span<const Ray> rays, std::span<Hit> hits
   auto t0 = std::chrono::steady_clock::now();
   unsigned n = 0;
   double s = 0;
+  // Another trace while it ends nearer the minimum than the pass now does, so
+  // a pass lasts about min_seconds, not up to twice it.
   do {
     v.trace(rays, hits);
     ++n;
     s = seconds_since(t0);
-  } while (s < min_seconds);
+  } while (s + 0.5 * s / n < min_seconds);
   return {s / n, n};
 }
 
@@ -93,7 +95,10 @@ std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<cons
                                                 std::span<const unsigned> threads, PairedSeries* paired) {
   std::vector<TraceResult> out(threads.size());
   std::vector<Hit> paired_hits(paired ? rays.size() : 0);
-  if (paired) paired->seconds.assign(threads.size(), {});
+  if (paired) {
+    paired->seconds.assign(threads.size(), {});
+    paired->traces.assign(threads.size(), {});
+  }
   for (size_t k = 0; k < threads.size(); ++k) {
     out[k].hits.resize(rays.size());
     with_threads(threads[k], [&] {
@@ -109,7 +114,11 @@ std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<cons
         // The pair in turns first and second, so neither always runs after the other.
         ready_workers(threads[k]);
         const bool paired_first = paired && i % 2 == 1;
-        auto paired_pass = [&] { paired->seconds[k].push_back(timed_pass(*paired->variant, rays, paired_hits, min).seconds); };
+        auto paired_pass = [&] {
+          const Pass p = timed_pass(*paired->variant, rays, paired_hits, min);
+          paired->seconds[k].push_back(p.seconds);
+          paired->traces[k].push_back(p.traces);
+        };
         if (paired_first) paired_pass();
         record(out[k], timed_pass(v, rays, out[k].hits, min));
         if (paired && !paired_first) paired_pass();

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "harness/pass_timing.h"
 #include "variants/registry.h"
 
 namespace hb {
@@ -33,16 +34,6 @@ struct TraceResult {
   uint64_t hit_count() const;
 };
 
-/// How a ray set is timed. A timed pass traces it once, or again and again
-/// until the pass has lasted `min_pass_seconds`; its seconds are those of one
-/// trace (the pass's mean). A pass of a few milliseconds is otherwise at the
-/// mercy of one hiccup of a shared machine (docs/performance.md, 2026-12-23).
-struct PassTiming {
-  unsigned warmup = 0;       ///< untimed passes first
-  unsigned repetitions = 1;  ///< timed passes
-  double min_pass_seconds = 0;
-};
-
 /// Times `t.repetitions` passes of the uncounted kernel (after `t.warmup`
 /// untimed ones) and runs one counting pass, whose hits are returned.
 TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, const PassTiming& t);
@@ -62,7 +53,8 @@ TraceResult trace_rays(const Variant& v, std::span<const Ray> rays, const PassTi
 /// them; of two passes side by side, little of it.
 struct PairedSeries {
   const Variant* variant = nullptr;
-  std::vector<std::vector<double>> seconds;  ///< per thread count, per repetition
+  std::vector<std::vector<double>> seconds;    ///< of one trace, per thread count, per repetition
+  std::vector<std::vector<unsigned>> traces;   ///< traces in that pass
 };
 std::vector<TraceResult> trace_rays_interleaved(const Variant& v, std::span<const Ray> rays, const PassTiming& t,
                                                 std::span<const unsigned> threads, PairedSeries* paired = nullptr);

@@ -40,7 +40,8 @@ COLUMNS = (
 )
 TEXT_COLUMNS = ("model", "style", "variant", "base_variant", "fit_memory_of", "ray_kind", "paired_variant", "bvh_hash",
                 "options", "host")
-# Columns newer than some kept results.csv files: absent, they read as empty.
+# Columns newer than some kept results.csv files: absent, they read as empty, and
+# traces as 1 (a timed pass was then one trace).
 LATER_COLUMNS = ("segments_per_curve", "fit_memory_of", "traces")
 # What the analysis reads; other columns may be absent.
 REQUIRED = (
@@ -94,7 +95,7 @@ def load(results_dir: str | Path) -> Results:
                        dtype={c: str for c in TEXT_COLUMNS})
     for c in LATER_COLUMNS:
         if c not in reps.columns:
-            reps[c] = "" if c in TEXT_COLUMNS else float("nan")
+            reps[c] = "" if c in TEXT_COLUMNS else 1.0 if c == "traces" else float("nan")
     missing = [c for c in REQUIRED if c not in reps.columns]
     if missing:
         raise ResultsError(f"{csv}: missing column(s) {', '.join(missing)}")

@@ -34,9 +34,10 @@ def row(table, model, variant):
 def test_old_results_without_the_new_columns_load(tmp_path):
     run = synthetic.write(tmp_path / "run")
     rows = pd.read_csv(run / "results.csv")
-    rows.drop(columns=["segments_per_curve", "fit_memory_of"]).to_csv(run / "results.csv", index=False)
+    rows.drop(columns=["segments_per_curve", "fit_memory_of", "traces"]).to_csv(run / "results.csv", index=False)
     res = load(run)
     assert (res.runs["fit_memory_of"] == "").all() and res.runs["segments_per_curve"].isna().all()
+    assert (res.reps["traces"] == 1).all()
     table, _ = table1.compute(res)
     assert (table.loc[table["variant"].isin(synthetic.BT_VARIANTS), "equal_memory"] == "interpolated").all()
 

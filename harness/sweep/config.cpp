@@ -24,7 +24,7 @@ const std::vector<ConfigKey>& config_keys() {
       {"", "threads", "integer list", "[0]", "thread counts to trace with, each a separate row (0 = all cores); their timed passes are interleaved"},
       {"", "warmup", "integer", "1", "untimed passes over a ray set before the timed ones"},
       {"", "repetitions", "integer", "5", "timed passes over a ray set: one results row each"},
-      {"", "min_pass_seconds", "number", "0", "a timed pass traces the ray set again until it has lasted this long; `seconds` and `mrps` are then of one trace, `traces` says how many it took (a pass of a few ms is at the mercy of one hiccup of the machine)"},
+      {"", "min_pass_seconds", "number", "0", "a timed pass traces the ray set again until it has lasted about this long (to within half a trace); `seconds` and `mrps` are then of one trace, `traces` says how many it took (a pass of a few ms is at the mercy of one hiccup of the machine)"},
       {"", "levels", "integer", "3", "L: each curve or segment is tested as 2^L line pieces"},
       {"", "leaf_size", "integer", "4", "most primitives per BVH leaf (1-16)"},
       {"", "seed", "integer", "1", "seed of the builds' random choices"},
@@ -418,6 +418,8 @@ SweepConfig parse_sweep_config(const json& j, const std::string& source, ModelFi
     c.timing.min_pass_seconds = m.get<double>();
     if (!(c.timing.min_pass_seconds >= 0 && c.timing.min_pass_seconds <= 60))
       top.fail("min_pass_seconds", "must be in [0, 60] seconds, got " + m.dump());
+    // The default, stated, keeps the as_run of configs from before the key (--resume, merge).
+    if (c.timing.min_pass_seconds == 0) top.as_run.erase("min_pass_seconds");
   }
   c.levels = unsigned(top.integer("levels"));
   c.leaf_size = unsigned(top.integer("leaf_size"));

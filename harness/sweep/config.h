@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/ray/ray_set.h"
-#include "harness/trace_run.h"
+#include "harness/pass_timing.h"
 
 namespace hb {
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -25,8 +26,10 @@ const std::vector<std::string>& result_columns() {
 }
 
 namespace {
-/// Columns added after results.csv files were first kept: an older file may lack them.
-const std::set<std::string> kLaterColumns = {"segments_per_curve", "fit_memory_of", "traces"};
+/// Columns added after results.csv files were first kept: an older file may lack
+/// them, and its rows read as this (a pass was then one trace).
+const std::map<std::string, std::string> kLaterColumns = {
+    {"segments_per_curve", ""}, {"fit_memory_of", ""}, {"traces", "1"}};
 
 size_t column_index(std::string_view column) {
   const auto& cols = result_columns();
@@ -120,11 +123,14 @@ std::vector<ResultRow> read_results(const std::string& path) {
   if (!in) throw Error(path + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) throw Error(path + ": empty file, expected a results.csv header");
-  // Files from before the columns that came later lack them: their cells read empty.
+  // Files from before the columns that came later lack them: their cells read as kLaterColumns says.
   const std::vector<std::string> header = csv_split(line, path + ":1");
   std::vector<std::string> expected;
-  for (const std::string& c : result_columns())
+  std::vector<std::pair<std::string, std::string>> absent;
+  for (const std::string& c : result_columns()) {
     if (std::find(header.begin(), header.end(), c) != header.end() || !kLaterColumns.count(c)) expected.push_back(c);
+    else absent.emplace_back(c, kLaterColumns.at(c));
+  }
   if (header != expected)
     throw Error(path + ":1: the header is not this hairbench's results columns (written by another version?)");
   std::vector<ResultRow> rows;
@@ -136,6 +142,7 @@ std::vector<ResultRow> read_results(const std::string& path) {
                   std::to_string(header.size()));
     ResultRow r;
     for (size_t i = 0; i < header.size(); ++i) r.set(header[i], std::move(cells[i]));
+    for (const auto& [column, value] : absent) r.set(column, value);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -185,6 +185,11 @@ TEST(SweepConfig, CameraKeysLeftOutStayOutOfTheAsRunConfig) {
   for (const json& m : c.as_run["models"])
     for (const char* key : {"up_axis", "front", "camera"}) EXPECT_FALSE(m.contains(key)) << key;
   EXPECT_FALSE(c.as_run.contains("min_pass_seconds"));  // a top-level key as late
+  json stated = minimal();
+  stated["min_pass_seconds"] = 0;  // the default, stated: as if left out
+  EXPECT_EQ(parse_sweep_config(stated, "/cfg/test.json").as_run, c.as_run);
+  stated["min_pass_seconds"] = 0.1;
+  EXPECT_EQ(parse_sweep_config(stated, "/cfg/test.json").as_run["min_pass_seconds"], 0.1);
   EXPECT_EQ(c.models[0].camera.up_axis, UpAxis::y);
   EXPECT_FALSE(c.models[0].camera.front || c.models[0].camera.eye || c.models[0].camera.look_at ||
                c.models[0].camera.up);

@@ -49,8 +49,8 @@ SweepConfig tiny(bool with_embree, const std::string& dir) {
 }
 
 /// Columns that do not depend on timing or the process's memory: equal between any two runs of one config.
-const std::set<std::string> kTimed = {"seconds", "mrps", "paired_mrps", "build_s", "prim_gen_s", "compress_s",
-                                      "build_peak_mem"};
+const std::set<std::string> kTimed = {"seconds", "traces", "mrps", "paired_mrps", "build_s", "prim_gen_s",
+                                      "compress_s", "build_peak_mem"};
 
 /// The rows' untimed cells, keyed by build, ray kind, threads and repetition.
 std::map<std::string, std::vector<std::string>> untimed(const std::vector<ResultRow>& rows) {
@@ -79,8 +79,9 @@ TEST(Sweep, PairedWithTimesThatVariantBesideEveryOther) {
   ASSERT_EQ(rows.size(), plan_sweep(c).size() * 2 * 2 * 2);
   for (const ResultRow& r : rows) {
     SCOPED_TRACE(build_key(r) + " " + r.get("ray_kind") + " " + r.get("threads") + " " + r.get("rep"));
-    // Each pass traced its rays until it had lasted min_pass_seconds; `seconds` is one trace's.
-    EXPECT_GE(std::stod(r.get("seconds")) * std::stod(r.get("traces")), 0.002 * (1 - 1e-6));
+    // Each pass traced its rays until it had lasted min_pass_seconds (to within half a trace);
+    // `seconds` is one trace's.
+    EXPECT_GE(std::stod(r.get("seconds")) * (std::stod(r.get("traces")) + 0.5), 0.002 * (1 - 1e-6));
     if (r.get("variant") == "embree") {
       EXPECT_EQ(r.get("paired_variant"), "");  // not beside itself
       EXPECT_EQ(r.get("paired_mrps"), "");
@@ -343,7 +344,7 @@ TEST(SweepSummary, RatiosAreToThePairedVariantElseToWoopB) {
   EXPECT_NE(unpaired.find("| 3.00 | 3.00 |"), std::string::npos) << unpaired;
 }
 
-TEST(ResultsFile, ReadsFilesWrittenBeforeTheFoundThetaColumns) {
+TEST(ResultsFile, ReadsFilesWrittenBeforeTheLaterColumns) {
   test::TempFile f(".csv");
   ResultRow r;
   r.set("model", std::string("m"));
@@ -353,7 +354,7 @@ TEST(ResultsFile, ReadsFilesWrittenBeforeTheFoundThetaColumns) {
   std::string header, cells;
   for (size_t i = 0; i < result_columns().size(); ++i) {
     const std::string& c = result_columns()[i];
-    if (c == "segments_per_curve" || c == "fit_memory_of") continue;
+    if (c == "segments_per_curve" || c == "fit_memory_of" || c == "traces") continue;
     header += (header.empty() ? "" : ",") + c;
     cells += (i ? "," : "") + r.cells()[i];
   }
@@ -361,6 +362,7 @@ TEST(ResultsFile, ReadsFilesWrittenBeforeTheFoundThetaColumns) {
   out.close();
   std::vector<ResultRow> back = read_results(f.str());
   ASSERT_EQ(back.size(), 1u);
+  r.set("traces", std::string("1"));  // a pass was then one trace
   EXPECT_EQ(back[0].cells(), r.cells());
   EXPECT_EQ(build_key(back[0]), "m||0.05");
 }

@@ -124,24 +124,33 @@ TEST(TraceRun, AMinimumPassDurationRepeatsTheTraceAndTimesOne) {
   const unsigned counts[] = {1};
   const PassTiming t{.warmup = 1, .repetitions = 3, .min_pass_seconds = 0.02};
   PairedSeries paired{&e, {}};
+  const double slack = 1 - 1e-9;  // (s / n) * n may round below s
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<TraceResult> r = trace_rays_interleaved(v, rays, t, counts, &paired);
+  const double whole = seconds_since(t0);
   ASSERT_EQ(r[0].seconds.size(), 3u);
   ASSERT_EQ(r[0].traces.size(), 3u);
-  unsigned timed = 0;
+  ASSERT_EQ(paired.traces[0].size(), 3u);
+  unsigned timed = 0, paired_timed = 0;
+  double passes = 0;
   for (size_t i = 0; i < 3; ++i) {
-    EXPECT_GE(r[0].traces[i], 1u);
-    EXPECT_GE(r[0].seconds[i] * r[0].traces[i], t.min_pass_seconds);  // the pass lasted the minimum
-    EXPECT_GE(r[0].seconds[i], 0.001);                                 // and its seconds are of one trace
-    EXPECT_GE(paired.seconds[0][i], 0.001);
+    // Each pass, ours and the paired one, lasted the minimum to within half a trace, and its
+    // seconds are of one trace.
+    EXPECT_GE(r[0].seconds[i] * (r[0].traces[i] + 0.5), t.min_pass_seconds * slack);
+    EXPECT_GE(paired.seconds[0][i] * (paired.traces[0][i] + 0.5), t.min_pass_seconds * slack);
+    EXPECT_GE(r[0].seconds[i], 0.001);
     timed += r[0].traces[i];
+    paired_timed += paired.traces[0][i];
+    passes += r[0].seconds[i] * r[0].traces[i] + paired.seconds[0][i] * paired.traces[0][i];
   }
+  EXPECT_LE(passes, whole);  // seconds are one trace's, not the pass's: n of them fit in the call
   EXPECT_EQ(v.traces, t.warmup + timed);  // every trace is counted in some pass
-  EXPECT_GT(e.traces, t.warmup + 3u);     // the paired variant's passes last as long
+  EXPECT_EQ(e.traces, t.warmup + paired_timed);
 
   v.traces = 0;
   TraceResult once = trace_rays(v, rays, {.warmup = 0, .repetitions = 2, .min_pass_seconds = 0.003});
   EXPECT_EQ(v.traces, once.traces[0] + once.traces[1]);
-  EXPECT_GE(once.seconds[0] * once.traces[0], 0.003);
+  for (size_t i = 0; i < 2; ++i) EXPECT_GE(once.seconds[i] * (once.traces[i] + 0.5), 0.003 * slack);
 }
 
 }  // namespace
