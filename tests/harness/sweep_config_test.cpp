@@ -269,8 +269,8 @@ TEST(SweepConfig, NewKeysLeftOutLeaveAsRunAsBefore) {
 }
 
 TEST(SweepPlan, CommittedResultsAreTheirConfigsPlan) {
-  // Written before segments_per_curve and fit_memory_of were columns: they
-  // still read, and their builds keep the keys of today's plan (--resume, merge).
+  // scripts/bench's committed rounds read, and their builds keep the keys of
+  // today's plan (--resume, merge); older files lack later columns (tested apart).
   std::vector<std::string> rounds;
   for (const auto& e : std::filesystem::directory_iterator(std::string(HB_SOURCE_DIR) + "/results/bench"))
     if (e.path().filename().string().starts_with("round-")) rounds.push_back("bench/" + e.path().filename().string());
