@@ -74,8 +74,7 @@ void add_trace(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--min-pass-seconds", args->timing.min_pass_seconds,
                   "a timed pass traces the rays again until it has lasted about this long (to within half a "
-                  "trace); its time is that of one "
-                  "trace (the stats' `traces` says how many it took)")
+                  "trace); its time is that of one trace (the stats' `traces` says how many it took)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 60.0));
   add_threads(*sub, args->threads);
