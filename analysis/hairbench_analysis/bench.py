@@ -35,7 +35,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from .results import EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, fit_budget
+from .results import (EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, cpu_name,
+                      fit_budget)
 
 QUANT_OVER_EMBREE = 1.3
 MEMORY_SHARE = 0.7
@@ -473,6 +474,12 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \
             f"repetitions; ratios as each target says)" if isinstance(rounds, list) else str(res.dir)
     lines = [f"# Performance targets (issue #27) on {where}", ""]
+    cpus = res.meta.get("round_cpus") or [cpu_name(res.meta.get("cpu"))]
+    if len(set(cpus)) > 1:
+        lines += [f"**The rounds ran on different CPUs** ({'; '.join(c or '?' for c in cpus)}): their "
+                  "repetitions are pooled, so a ratio here mixes hosts.", ""]
+    else:
+        lines += [f"CPU: {cpus[0] or 'not recorded'}.", ""]
     for title, checks in sections:
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from . import build_time, claims
 from .results import (AABB_B, AABB_BT, BT_TRIO, FIGURES_DIR, QUANT_BT, RAY_KINDS, WOOP_B, WOOP_BT, Missing,
-                      Results, ResultsError, builds, load, rows, without_fits)
+                      Results, ResultsError, builds, cpu_name, load, rows, without_fits)
 
 HOLDS, DIRECTION, NOT, CANNOT = "holds", "direction only", "does not hold", "cannot judge"
 TOLERANCE = 0.25
@@ -329,7 +329,7 @@ def provenance(meta: dict) -> str:
     """"commit C, clean, CPU X" from a meta.json."""
     git, cpu = meta.get("git") or {}, meta.get("cpu") or {}
     git = git if isinstance(git, dict) else {"commit": git}
-    cpu = cpu.get("model") if isinstance(cpu, dict) else cpu
+    cpu = cpu_name(cpu)
     return (f"commit {git.get('commit', '?')}"
             f"{' (dirty)' if git.get('dirty') else ', clean' if git.get('dirty') is False else ''}, CPU {cpu or '?'}")
 

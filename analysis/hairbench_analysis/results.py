@@ -153,6 +153,7 @@ def load_rounds(results_dirs: list[str | Path]) -> Results:
     runs["rounds"] = len(loaded)
     meta = dict(loaded[0].meta)
     meta["rounds"] = [str(r.dir) for r in loaded]
+    meta["round_cpus"] = [cpu_name(r.meta.get("cpu")) for r in loaded]
     try:
         parent = Path(os.path.commonpath([str(d) for d in results_dirs]))
     except ValueError:  # relative and absolute mixed
@@ -183,6 +184,17 @@ def _read_meta(path: Path) -> dict:
     return meta if isinstance(meta, dict) else {}
 
 
+def cpu_name(cpu) -> str | None:
+    """"AMD EPYC (family 25, model 1, stepping 1)" from meta.json's cpu, as far as it goes:
+    hosts of one model name can be generations apart."""
+    if not isinstance(cpu, dict):
+        return cpu
+    ids = ", ".join(f"{k} {cpu[f]}" for k, f in (("family", "family"), ("model", "model_number"),
+                                                  ("stepping", "stepping")) if cpu.get(f))
+    name = cpu.get("model")
+    return f"{name or '?'} ({ids})" if ids else name
+
+
 def describe_run(meta: dict) -> str:
     """One line naming the run, from whatever meta.json holds."""
     config = meta.get("config") if isinstance(meta.get("config"), dict) else {}
@@ -191,7 +203,7 @@ def describe_run(meta: dict) -> str:
         git = git.get("commit") or git.get("describe")
     cpu = meta.get("cpu")
     if isinstance(cpu, dict):
-        cpu = f"{cpu.get('model', '?')}, {cpu['cores']} cores" if cpu.get("cores") else cpu.get("model")
+        cpu = f"{cpu_name(cpu)}, {cpu['cores']} cores" if cpu.get("cores") else cpu_name(cpu)
     parts = [("config", config.get("name")), ("git", git), ("cpu", cpu),
              ("start", meta.get("start"))]
     return ", ".join(f"{k} {v}" for k, v in parts if v) or "no run information (meta.json)"

@@ -374,3 +374,22 @@ def test_quant_b_counts_as_quant_at_theta_infinity(tmp_path):
     assert "curly-t coherent: quant-b 30.00 MRPS (60.00 MB) vs embree 12.00 MRPS (90.00 MB): 2.50x" in text, text
     text = report_at(95e6)
     assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB)" in text, text
+
+
+def test_the_summary_names_the_cpu_and_flags_rounds_on_different_ones(tmp_path):
+    import json
+    from hairbench_analysis.results import cpu_name, load_rounds
+    zen3 = {"model": "AMD EPYC", "family": "25", "model_number": "1", "stepping": "1", "cores": 2}
+    assert cpu_name(zen3) == "AMD EPYC (family 25, model 1, stepping 1)"
+    assert cpu_name({"model": "AMD EPYC"}) == "AMD EPYC"  # meta.json from before the ids
+    assert cpu_name("synthetic CPU") == "synthetic CPU"
+    dirs = [synthetic.write(tmp_path / f"round-{i}") for i in (1, 2)]
+    for d, family in zip(dirs, ("25", "23")):
+        meta = json.loads((d / "meta.json").read_text())
+        meta["cpu"] = dict(zen3, family=family)
+        (d / "meta.json").write_text(json.dumps(meta))
+    one = bench.report(load_rounds(dirs[:1]))
+    assert "CPU: AMD EPYC (family 25, model 1, stepping 1)." in one and "different CPUs" not in one
+    both = bench.report(load_rounds(dirs))
+    assert ("**The rounds ran on different CPUs** (AMD EPYC (family 25, model 1, stepping 1); "
+            "AMD EPYC (family 23, model 1, stepping 1))") in both

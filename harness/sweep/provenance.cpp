@@ -31,13 +31,15 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-/// The first "key : value" of /proc/cpuinfo for each key asked.
+/// The value of the first "key : value" line of /proc/cpuinfo whose key is
+/// exactly `key` ("model" is not "model name").
 std::string cpuinfo(const std::string& key) {
   std::ifstream in("/proc/cpuinfo");
   for (std::string line; std::getline(in, line);) {
     if (line.rfind(key, 0) != 0) continue;
     size_t colon = line.find(':');
     if (colon == std::string::npos) continue;
+    if (line.find_first_not_of(" \t", key.size()) != colon) continue;
     size_t start = line.find_first_not_of(' ', colon + 1);
     return start == std::string::npos ? std::string() : line.substr(start);
   }
@@ -90,7 +92,12 @@ nlohmann::json provenance() {
   return {
       {"git", git_provenance()},
       {"host", host_name()},
+      // Two hosts may share a model name ("AMD EPYC") and differ in speed by 2x:
+      // family, model and stepping tell their generations apart.
       {"cpu", {{"model", cpuinfo("model name")},
+               {"family", cpuinfo("cpu family")},
+               {"model_number", cpuinfo("model")},
+               {"stepping", cpuinfo("stepping")},
                {"flags", cpuinfo("flags")},
                {"cores", std::thread::hardware_concurrency()},
                {"tbb_concurrency", tbb::info::default_concurrency()}}},

@@ -131,6 +131,12 @@ TEST(Sweep, WritesEveryRowWithProvenance) {
   EXPECT_TRUE(meta["start"].is_string() && meta["end"].is_string());
   EXPECT_FALSE(meta["cpu"]["model"].get<std::string>().empty());
   EXPECT_GE(meta["cpu"]["cores"].get<int>(), 1);
+  // "model" is its own key of /proc/cpuinfo, a number, not the prefix of "model name".
+  std::string number = meta["cpu"]["model_number"].get<std::string>();
+  if (!meta["cpu"]["family"].get<std::string>().empty()) {
+    EXPECT_FALSE(number.empty());
+    EXPECT_EQ(number.find_first_not_of("0123456789"), std::string::npos) << number;
+  }
   EXPECT_FALSE(meta["embree"]["version"].get<std::string>().empty());
   EXPECT_TRUE(meta["compiler"].contains("flags"));
   EXPECT_TRUE(meta["huge_pages"]["asked"].is_boolean() && meta["huge_pages"]["transparent_hugepage"].is_string());
