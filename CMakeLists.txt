@@ -21,7 +21,7 @@ option(HAIRBENCH_NATIVE "Compile for the host CPU (-march=native); the bench pre
 set(HAIRBENCH_ISA "x86-64-v3" CACHE STRING "-march= level of portable builds (x86-64-v3 for the SIMD kernels)")
 option(HAIRBENCH_TESTS "Build the GoogleTest suites" ON)
 option(HAIRBENCH_MICROBENCH "Build the Google Benchmark microbenchmarks (the bench preset sets it)" OFF)
-option(HAIRBENCH_FUZZ "Build the libFuzzer targets (clang; the fuzz preset sets it)" OFF)
+option(HAIRBENCH_FUZZ "Build the libFuzzer targets (clang; the asan preset sets it)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
@@ -75,8 +75,9 @@ if(HAIRBENCH_MICROBENCH)
 endif()
 
 if(HAIRBENCH_FUZZ)
-  # The libraries carry the fuzz preset's -fsanitize=fuzzer-no-link,address,undefined;
-  # the targets add libFuzzer's main. Each links only what it parses with.
+  # The libraries carry the asan preset's -fsanitize=fuzzer-no-link,address,undefined
+  # (one build serves the sanitized tests and the fuzzers); the targets add
+  # libFuzzer's main. Each links only what it parses with.
   add_executable(hairbench_fuzz_hair tests/fuzz/hair_fuzz.cpp)
   target_link_libraries(hairbench_fuzz_hair PRIVATE hb_core)
   add_executable(hairbench_fuzz_tfx tests/fuzz/tfx_fuzz.cpp)
