@@ -449,7 +449,8 @@ class Runner {
       }
       progress_->start(j.label(c_) + " " + ray_kind_name(s.kind) + count_text);
       // The paired_with variant, if any, timed beside every other (not itself).
-      PairedSeries paired{run.paired && vc.label != c_.paired_with ? run.paired.get() : nullptr, {}};
+      PairedSeries paired;
+      paired.variant = run.paired && vc.label != c_.paired_with ? run.paired.get() : nullptr;
       std::vector<TraceResult> results =
           trace_rays_interleaved(*v, s.rays, c_.timing, counts, paired.variant ? &paired : nullptr);
       for (size_t k = 0; k < counts.size(); ++k) {

@@ -119,11 +119,11 @@ TEST(Sweep, WritesEveryRowWithProvenance) {
       EXPECT_EQ(r.get("agree_rate"), "1");  // our variants give brute force's hits: all agree exactly
       EXPECT_EQ(r.get("agree_exact"), "1");
     }
-    if (r.get("base_variant") == "quant-bt") EXPECT_GT(std::stoull(r.get("nodes_quant")), 0u);
+    if (r.get("base_variant") == "quant-bt") { EXPECT_GT(std::stoull(r.get("nodes_quant")), 0u); }
     std::string key = build_key(r) + r.get("ray_kind") + r.get("rep");
     std::string det = r.get("hits") + r.get("visits_leaf") + r.get("piece_tests");
     auto [it, fresh] = hits_by.emplace(key, det);
-    if (!fresh) EXPECT_EQ(it->second, det) << "hits and counters differ between thread counts";
+    if (!fresh) { EXPECT_EQ(it->second, det) << "hits and counters differ between thread counts"; }
   }
   std::ifstream in(dir.path / "meta.json");
   json meta = json::parse(in);
@@ -222,7 +222,7 @@ TEST(Sweep, KilledAndResumedEqualsUninterrupted) {
   size_t total = rows_of(whole.path).size();
   ASSERT_GT(rows_at_kill, 0u);
   std::vector<ResultRow> partial = rows_of(out);
-  if (WIFSIGNALED(status)) EXPECT_LT(partial.size(), total) << "killed, yet every row is there";
+  if (WIFSIGNALED(status)) { EXPECT_LT(partial.size(), total) << "killed, yet every row is there"; }
   // Whatever the moment, the file holds whole builds only.
   std::map<std::string, size_t> per_build;
   for (const ResultRow& r : partial) ++per_build[build_key(r)];

@@ -79,11 +79,14 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
   for (const RayCase& rc : cases) {
     std::vector<Hit> truth(rc.rays.size());
     brute_force_trace(*curves, rc.rays, truth, 3);
-    if (std::string(rc.name) == "degenerate")
+    if (std::string(rc.name) == "degenerate") {
       for (const Hit& h : truth) EXPECT_FALSE(h.valid()) << "brute force hit with a degenerate ray";
+    }
     size_t hits = 0;
     for (const Hit& h : truth) hits += h.valid();
-    if (std::string(rc.name) != "degenerate") EXPECT_GT(hits, rc.rays.size() / 10) << rc.name << ": too few hits to mean anything";
+    if (std::string(rc.name) != "degenerate") {
+      EXPECT_GT(hits, rc.rays.size() / 10) << rc.name << ": too few hits to mean anything";
+    }
     std::vector<std::pair<const VariantInfo*, bool>> runs;  // (variant, Embree's 8-ray packets)
     for (const VariantInfo& info : variant_registry()) {
       runs.push_back({&info, false});

@@ -91,11 +91,12 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * (W == 4 ? 128 : 256));
   // (An 8-wide hierarchy's OBB nodes of up to four children at the 4-wide size.)
   EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224);
-  if (W == 4) EXPECT_TRUE(b.obb4_nodes.empty());
+  if (W == 4) { EXPECT_TRUE(b.obb4_nodes.empty()); }
   // Woop's OBBs sit above leaves too, so an 8-wide one of more than a few
   // nodes has some of up to four children: the obb4 path is exercised.
-  if (W == 8 && obb == ObbPlacement::anywhere && b.obb_nodes.size() + b.obb4_nodes.size() > 8)
+  if (W == 8 && obb == ObbPlacement::anywhere && b.obb_nodes.size() + b.obb4_nodes.size() > 8) {
     EXPECT_GT(b.obb4_nodes.size(), 0u) << c.variant << " θ " << theta;
+  }
   EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112) +
                                 b.framed_quant_nodes.capacity() * (W == 4 ? 80 : 136));
   // Framed quantized nodes replace the paper's, all of them.
@@ -110,8 +111,9 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   const size_t refs = b.leaf_ref_count();
   EXPECT_EQ(b.leaf_records.size(), code_bytes ? (code_bytes + 4) * refs + kLeafCodePadding : 0u);
   // The paper's references end in kLeafRefPadding copies of the last (none without leaves).
-  if (c.leaf == "refs")
+  if (c.leaf == "refs") {
     for (size_t i = refs; i < b.leaf_refs.size(); ++i) EXPECT_EQ(b.leaf_refs[i], b.leaf_refs[refs - 1]);
+  }
   EXPECT_EQ(r.memory.curves, s.curves->size() * 64 + b.curve_ids.capacity() * 4);
   // The curves in leaf order: a permutation of the model's, first reached in
   // leaf order.
@@ -183,7 +185,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       EXPECT_EQ(scalar_counters->piece_tests, counters->piece_tests) << "SIMD and scalar cull differently";
       EXPECT_EQ(scalar_counters->segment_loads, counters->segment_loads) << "SIMD and scalar box tests differ";
       EXPECT_LE(counters->segment_loads, counters->segment_tests);
-      if (c.leaf == "refs") EXPECT_EQ(counters->segment_loads, counters->segment_tests);
+      if (c.leaf == "refs") { EXPECT_EQ(counters->segment_loads, counters->segment_tests); }
       EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";
       EXPECT_GT(counters->visits_leaf, 0u);
       EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);
@@ -191,10 +193,10 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       // and some pieces wherever a hit was found.
       EXPECT_LE(counters->piece_tests, counters->segment_loads << p.levels);
       // Without the cull every loaded segment's pieces are tested, one at least.
-      if (c.cull == "off") EXPECT_GE(counters->piece_tests, counters->segment_loads);
+      if (c.cull == "off") { EXPECT_GE(counters->piece_tests, counters->segment_loads); }
       size_t kind_hits = 0;
       for (const Hit& h : got) kind_hits += h.valid();
-      if (kind_hits) EXPECT_GT(counters->piece_tests, 0u);
+      if (kind_hits) { EXPECT_GT(counters->piece_tests, 0u); }
       for (const Hit& h : got) hits += h.valid();
     }
     // Invariants, read off the arrays traversal reads.

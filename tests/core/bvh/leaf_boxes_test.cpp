@@ -155,8 +155,9 @@ TEST(LeafBoxes, AxisCodesAreOnTheOctahedronAndTheirRowsOrthogonal) {
       EXPECT_GT(length(y), 0.0f) << "trial " << trial;
       const Curve sc = segment_curve(l.curves[l.refs[k].curve()], l.refs[k]);
       const Vec3f chord = grid_of(l, sc.cp[3].xyz()) - grid_of(l, sc.cp[0].xyz());
-      if (length(chord) > 1.0f)
+      if (length(chord) > 1.0f) {
         EXPECT_GT(std::fabs(dot(normalize(chord), z / length(z))), 0.9995f) << "trial " << trial << " segment " << k;
+      }
     }
   });
 }

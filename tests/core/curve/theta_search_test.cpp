@@ -47,7 +47,7 @@ TEST(SegmentCounter, EqualsSubdivideCurvesAtEveryStep) {
     for (unsigned max_level = 0; max_level <= kMaxSubdivisionLevel; ++max_level) {
       SegmentCounter counter(curves, max_level);
       std::vector<float> thetas = steps_of(curves, max_level);
-      if (max_level) ASSERT_GT(thetas.size(), 30u);
+      if (max_level) { ASSERT_GT(thetas.size(), 30u); }
       thetas.insert(thetas.end(), {1e-30f, 0.001f, 0.02f, 0.5f, 1e30f, INFINITY});
       for (size_t i = 0; i < thetas.size(); i += 7) {  // every 7th keeps the test quick
         const float t = thetas[i];
@@ -112,7 +112,9 @@ TEST(ThetaSearch, ClosestOfEveryAchievableCountOnRandomModels) {
       ASSERT_GT(r.theta, 0.0f);
       ASSERT_EQ(subdivide_curves(curves, r.theta).size(), r.segments) << "X = " << x << ", θ " << r.theta;
       // The smallest θ giving it: just below, more segments.
-      if (r.segments != counter.finest_count()) ASSERT_GT(counter.count(std::nextafter(r.theta, 0.0f)), r.segments);
+      if (r.segments != counter.finest_count()) {
+        ASSERT_GT(counter.count(std::nextafter(r.theta, 0.0f)), r.segments);
+      }
     }
   }
 }

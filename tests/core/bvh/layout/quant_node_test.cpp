@@ -77,8 +77,8 @@ TEST(QuantNode, FramedCodesHoldTheirBoundsTightly) {
       EXPECT_LE(decode_framed(lo, step, l), v) << "trial " << trial;
       EXPECT_GE(decode_framed(lo, step, u), v) << "trial " << trial;
       if (!(step > 0.0f)) continue;  // a flat axis: every code decodes to lo
-      if (l < 255) EXPECT_GT(decode_framed(lo, step, uint8_t(l + 1)), v) << "trial " << trial;
-      if (u > 0) EXPECT_LT(decode_framed(lo, step, uint8_t(u - 1)), v) << "trial " << trial;
+      if (l < 255) { EXPECT_GT(decode_framed(lo, step, uint8_t(l + 1)), v) << "trial " << trial; }
+      if (u > 0) { EXPECT_LT(decode_framed(lo, step, uint8_t(u - 1)), v) << "trial " << trial; }
     }
   }
 }
