@@ -31,6 +31,8 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   BuilderConfig cfg;
   cfg.leaf_size = params.leaf_size;
   cfg.width = opt_.width;
+  cfg.fill = opt_.fill;
+  cfg.fill_leaf_cost = float(opt_.fill_cost);
   cfg.costs = opt_.costs;
   cfg.policy = comp_.policy;
   cfg.seed = params.seed;
@@ -183,6 +185,23 @@ const std::vector<BvhOptionRow>& option_table() {
         /*later=*/true},
        false,
        [](BvhOptions& o, const json& v) { o.costs = v == "embree" ? SahCosts::embree() : SahCosts{}; }},
+      {{"fill", T::integer, 0,
+        "0: the paper's builder, where a range of at most leaf_size primitives is a leaf, so nodes near the "
+        "leaves use few of their slots; k (1-16): our extension, as Embree's hair builder, a node's children "
+        "are split again while it has a free slot and one holds more than k primitives (smaller leaves under "
+        "the same nodes, about the same bytes)",
+        {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16},
+        /*later=*/true},
+       false,
+       [](BvhOptions& o, const json& v) { o.fill = v.get<unsigned>(); }},
+      {{"fill_cost", T::integer, 16,
+        "with fill: what a leaf visit costs, in box tests of one primitive; a child that would fit a leaf is "
+        "split only where its halves, each its box's area times (fill_cost + its primitives), cost less than it "
+        "does; 0: split always, as Embree's hair builder (no effect without fill)",
+        {0, 4, 8, 16, 32, 64},
+        /*later=*/true},
+       false,
+       [](BvhOptions& o, const json& v) { o.fill_cost = v.get<unsigned>(); }},
       {{"quant_frame", T::string, "parent",
         "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
         "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "

@@ -30,6 +30,8 @@ struct BvhOptions {
   bool framed_quant = false;           ///< quant_frame: parent (false) or own
   bool cull = true;                    ///< cull: on, or off (the paper's leaf test)
   SahCosts costs;                      ///< sah: ours, or embree
+  unsigned fill = 0;                   ///< fill: split children of more than this while slots are free
+  unsigned fill_cost = 16;             ///< fill_cost: a leaf visit's cost in box tests (0: split always)
 };
 
 class BvhVariant final : public Variant {

@@ -31,6 +31,7 @@ and embree's, with their counters per ray (per_ray).
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pandas as pd
@@ -59,7 +60,9 @@ def _name(row: pd.Series) -> str:
     """The row's label, with its leaf size when it is not the plain variant, "boxed leaves" when
     its leaves carry per-segment boxes (option leaf = boxes, obbs or axis-obbs), "8-wide" for 8-wide
     nodes (option width = 8) and "framed quantized nodes" for quantized nodes that keep their
-    own frame (option quant_frame = own): our extensions of the paper's layout."""
+    own frame (option quant_frame = own), "nodes filled to k" where the builder split children
+    of more than k primitives into a node's free slots (option fill, with its fill_cost): our
+    extensions of the paper's layout."""
     options = str(row.get("options", "")).replace(" ", "")
     leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes",
             '"leaf":"axis-obbs"': ", axis-coded oriented leaf boxes"}
@@ -68,6 +71,10 @@ def _name(row: pd.Series) -> str:
         extension += ", 8-wide"
     if '"quant_frame":"own"' in options:
         extension += ", framed quantized nodes"
+    fill = re.search(r'"fill":(\d+)', options)
+    if fill and int(fill.group(1)) > 0:
+        cost = re.search(r'"fill_cost":(\d+)', options)
+        extension += f", nodes filled to {fill.group(1)}" + (f" (leaf cost {cost.group(1)})" if cost else "")
     if row["variant"] == row["base_variant"] and not extension:
         return row["variant"]
     return f"{row['variant']} (leaf size {int(row['leaf_size'])}{extension})"

@@ -74,6 +74,11 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
         "woop-b-w8", '{"kernel":"simd","leaf":"obbs","width":8}', 2)
     assert "woop-b-fq (leaf size 16, oriented leaf boxes, 8-wide, framed quantized nodes)" in report_with(
         "woop-b-fq", '{"kernel":"simd","leaf":"obbs","width":8,"quant_frame":"own"}', 2)
+    assert "woop-b-fill (leaf size 16, oriented leaf boxes, 8-wide, nodes filled to 1 (leaf cost 16))" in report_with(
+        "woop-b-fill", '{"fill":1,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)
+    # fill 0 is the paper's builder: nothing to name.
+    assert "woop-b-nofill (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
+        "woop-b-nofill", '{"fill":0,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)
 
 
 def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):

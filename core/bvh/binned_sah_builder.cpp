@@ -148,18 +148,31 @@ class Builder {
   std::vector<Range> partition(const Range& r, bool oriented, unsigned depth) {
     const bool halving = depth >= cfg_.max_sah_depth;
     std::vector<Range> ranges{r};
+    std::vector<bool> kept(1, false);  // a leaf the fill's cost test kept whole
     while (ranges.size() < cfg_.width) {
       int pick = -1;
       for (int i = 0; i < int(ranges.size()); ++i)
-        if (ranges[i].size() > cfg_.leaf_size &&
+        if (ranges[i].size() > cfg_.fill && !kept[i] &&
             (pick < 0 || (halving ? ranges[i].size() > ranges[pick].size()
                                   : ranges[i].aabb.half_area() > ranges[pick].aabb.half_area())))
           pick = i;
       if (pick < 0) break;
       Range chosen = ranges[pick];
       auto [left, right] = apply(chosen, halving ? Split{} : find_split(chosen, oriented));
+      if (chosen.size() <= cfg_.leaf_size && cfg_.fill_leaf_cost > 0) {
+        // A leaf split in two under the same node costs one more leaf visit
+        // for rays that enter both: only where its halves' boxes are smaller.
+        const float k = cfg_.fill_leaf_cost;
+        const float split = left.aabb.half_area() * (k + float(left.size())) +
+                            right.aabb.half_area() * (k + float(right.size()));
+        if (!(split < chosen.aabb.half_area() * (k + float(chosen.size())))) {
+          kept[pick] = true;  // the same primitives, in a new order: still one leaf
+          continue;
+        }
+      }
       ranges[pick] = left;
       ranges.insert(ranges.begin() + pick + 1, right);
+      kept.insert(kept.begin() + pick + 1, false);
     }
     return ranges;
   }
@@ -243,6 +256,7 @@ BuildTree build_binned_sah(std::vector<BuildPrim>& prims, const std::vector<Curv
   cfg.leaf_size = std::clamp(cfg.leaf_size, 1u, 16u);
   cfg.width = std::clamp(cfg.width, 2u, unsigned(kMaxWidth));
   cfg.max_sah_depth = std::min(cfg.max_sah_depth, kMaxSahDepth);
+  if (cfg.fill == 0 || cfg.fill > cfg.leaf_size) cfg.fill = cfg.leaf_size;
   return Builder(prims, curves, cfg).run();
 }
 

@@ -29,6 +29,17 @@ struct BuilderConfig {
   unsigned leaf_size = 4;
   /// Children per inner node: 4 (the paper's) or 8.
   unsigned width = 4;
+  /// While a node has a free slot, a child of more than this many primitives
+  /// is split again, though it would fit a leaf (Embree's hair builder fills
+  /// its nodes down to one). 0 or ≥ leaf_size: only children over leaf_size,
+  /// the paper's; nodes near the leaves then use few of their W slots.
+  unsigned fill = 0;
+  /// With fill: a child that fits a leaf is split only where its halves cost
+  /// less, a leaf of n primitives costing its box's half area times
+  /// (fill_leaf_cost + n), in units of one primitive's box test; 0: always
+  /// split (Embree's). Where strands lie close and parallel, the halves'
+  /// boxes are hardly smaller, and each is one more leaf a ray visits.
+  float fill_leaf_cost = 0;
   /// Node depth after which splits stop searching and halve by index, the
   /// child of most primitives first (at most kMaxSahDepth; tests lower it).
   unsigned max_sah_depth = kMaxSahDepth;

@@ -75,9 +75,11 @@ struct Case {
   std::string quant_frame = "parent";  ///< option "quant_frame" (quantized variants): "own" for framed nodes
   std::string cull = "on";    ///< option "cull": "off" tests every segment's pieces
   std::string sah = "ours";   ///< option "sah": "embree" for Embree's hair builder's costs
+  unsigned fill = 0;          ///< option "fill": split children of more than this while slots are free
+  unsigned fill_cost = 16;    ///< option "fill_cost" (with fill): 0 splits always
   friend void PrintTo(const Case& c, std::ostream* os) {
     *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ", width " << c.width
-        << ", quant_frame " << c.quant_frame << ", cull " << c.cull << ", sah " << c.sah << ")";
+        << ", quant_frame " << c.quant_frame << ", cull " << c.cull << ", sah " << c.sah << ", fill " << c.fill << " cost " << c.fill_cost << ")";
   }
 };
 
@@ -93,8 +95,9 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224);
   if (W == 4) { EXPECT_TRUE(b.obb4_nodes.empty()); }
   // Woop's OBBs sit above leaves too, so an 8-wide one of more than a few
-  // nodes has some of up to four children: the obb4 path is exercised.
-  if (W == 8 && obb == ObbPlacement::anywhere && b.obb_nodes.size() + b.obb4_nodes.size() > 8) {
+  // nodes has some of up to four children: the obb4 path is exercised
+  // (unless filled: then only nodes of at most 4 primitives are).
+  if (W == 8 && obb == ObbPlacement::anywhere && c.fill == 0 && b.obb_nodes.size() + b.obb4_nodes.size() > 8) {
     EXPECT_GT(b.obb4_nodes.size(), 0u) << c.variant << " θ " << theta;
   }
   EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112) +
@@ -161,6 +164,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     if (c.quant_frame != "parent") p.options["quant_frame"] = c.quant_frame;
     p.options["cull"] = c.cull;
     p.options["sah"] = c.sah;
+    if (c.fill) p.options["fill"] = c.fill, p.options["fill_cost"] = c.fill_cost;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -259,6 +263,7 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   if (i.param.width != 4) n += "_w" + std::to_string(i.param.width);
   if (i.param.cull != "on") n += "_nocull";
   if (i.param.sah != "ours") n += "_sah_" + i.param.sah;
+  if (i.param.fill) n += "_fill" + std::to_string(i.param.fill) + "_cost" + std::to_string(i.param.fill_cost);
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 }
@@ -287,12 +292,20 @@ std::vector<Case> with(std::vector<Case> cs, const char* cull, const char* sah) 
 INSTANTIATE_TEST_SUITE_P(NoCull, VariantTest, ::testing::ValuesIn(with(cases(true, {"random", "curly", "fur"}), "off", "ours")), case_name);
 INSTANTIATE_TEST_SUITE_P(WideNoCull, VariantTest, ::testing::ValuesIn(with(cases(true, {"curly"}, "refs", 4, 8), "off", "ours")), case_name);
 INSTANTIATE_TEST_SUITE_P(EmbreeSah, VariantTest, ::testing::ValuesIn(with(cases(true, {"random", "curly", "fur"}), "on", "embree")), case_name);
+// Nodes filled down to small leaves (option fill), with the layouts the bench times.
+std::vector<Case> filled(std::vector<Case> cs, unsigned fill, unsigned cost) {
+  for (Case& c : cs) c.fill = fill, c.fill_cost = cost;
+  return cs;
+}
+INSTANTIATE_TEST_SUITE_P(Filled, VariantTest, ::testing::ValuesIn(filled(cases(true, {"random", "curly"}), 1, 0)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideFilledAxis, VariantTest, ::testing::ValuesIn(filled(cases(true, {"random", "fur"}, "axis-obbs", 16, 8), 1, 16)), case_name);
 // Quantized nodes with their own frames (option quant_frame "own"), with each kind of leaf and width.
 INSTANTIATE_TEST_SUITE_P(FramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "wavy", "curly", "fur"})), case_name);
 INSTANTIATE_TEST_SUITE_P(FramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"random", "fur"}, "boxes", 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuant, VariantTest, ::testing::ValuesIn(framed_cases({"random", "curly", "fur"}, "obbs", 16, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantAxis, VariantTest, ::testing::ValuesIn(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"curly"}, "boxes", 8, 8)), case_name);
+INSTANTIATE_TEST_SUITE_P(WideFramedQuantFilled, VariantTest, ::testing::ValuesIn(filled(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8), 2, 16)), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits
