@@ -24,6 +24,7 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
   LayoutConfig layout = comp_.layout;
   layout.leaf = opt_.leaf;
   layout.framed_quant = opt_.framed_quant;
+  layout.quant_obb = opt_.quant_obb;
   auto t0 = std::chrono::steady_clock::now();
   float theta = comp_.prims == PrimitiveSet::curves ? std::numeric_limits<float>::infinity() : params.theta;
   // Segments finer than the pieces would have fewer than one piece: n ≤ L.
@@ -202,6 +203,15 @@ const std::vector<BvhOptionRow>& option_table() {
         /*later=*/true},
        false,
        [](BvhOptions& o, const json& v) { o.fill_cost = v.get<unsigned>(); }},
+      {{"obb_node", T::string, "full",
+        "full: the paper's OBB node, an affine map per child (224 B; 448 B 8-wide, 224 B for up to four "
+        "children); quantized: our extension, one rotation for all of a node's children (of the world's and "
+        "theirs, the one in which their boxes have the least area) and their 8-bit boxes in it, coded as a "
+        "framed quantized node's (120 B; 176 B 8-wide): the ray is rotated once a visit, not once a child",
+        {"full", "quantized"},
+        /*later=*/true},
+       false,
+       [](BvhOptions& o, const json& v) { o.quant_obb = v == "quantized"; }},
       {{"quant_frame", T::string, "parent",
         "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
         "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "

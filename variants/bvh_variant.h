@@ -32,6 +32,7 @@ struct BvhOptions {
   SahCosts costs;                      ///< sah: ours, or embree
   unsigned fill = 0;                   ///< fill: split children of more than this while slots are free
   unsigned fill_cost = 16;             ///< fill_cost: a leaf visit's cost in box tests (0: split always)
+  bool quant_obb = false;              ///< obb_node: full (false) or quantized
 };
 
 class BvhVariant final : public Variant {

@@ -61,8 +61,9 @@ def _name(row: pd.Series) -> str:
     its leaves carry per-segment boxes (option leaf = boxes, obbs or axis-obbs), "8-wide" for 8-wide
     nodes (option width = 8) and "framed quantized nodes" for quantized nodes that keep their
     own frame (option quant_frame = own), "nodes filled to k" where the builder split children
-    of more than k primitives into a node's free slots (option fill, with its fill_cost): our
-    extensions of the paper's layout."""
+    of more than k primitives into a node's free slots (option fill, with its fill_cost),
+    "quantized OBB nodes" for OBB nodes of one rotation and 8-bit child boxes (option
+    obb_node = quantized): our extensions of the paper's layout."""
     options = str(row.get("options", "")).replace(" ", "")
     leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes",
             '"leaf":"axis-obbs"': ", axis-coded oriented leaf boxes"}
@@ -75,6 +76,8 @@ def _name(row: pd.Series) -> str:
     if fill and int(fill.group(1)) > 0:
         cost = re.search(r'"fill_cost":(\d+)', options)
         extension += f", nodes filled to {fill.group(1)}" + (f" (leaf cost {cost.group(1)})" if cost else "")
+    if '"obb_node":"quantized"' in options:
+        extension += ", quantized OBB nodes"
     if row["variant"] == row["base_variant"] and not extension:
         return row["variant"]
     return f"{row['variant']} (leaf size {int(row['leaf_size'])}{extension})"

@@ -76,6 +76,8 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
         "woop-b-fq", '{"kernel":"simd","leaf":"obbs","width":8,"quant_frame":"own"}', 2)
     assert "woop-b-fill (leaf size 16, oriented leaf boxes, 8-wide, nodes filled to 1 (leaf cost 16))" in report_with(
         "woop-b-fill", '{"fill":1,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)
+    assert "woop-b-qobb (leaf size 16, oriented leaf boxes, 8-wide, quantized OBB nodes)" in report_with(
+        "woop-b-qobb", '{"kernel":"simd","leaf":"obbs","obb_node":"quantized","width":8}', 2)
     # fill 0 is the paper's builder: nothing to name.
     assert "woop-b-nofill (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
         "woop-b-nofill", '{"fill":0,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)

@@ -27,6 +27,7 @@ struct Range {
   Box3f aabb;
   std::optional<Frame> frame;  ///< the frame the split that made it was judged in
   Box3f frame_box;             ///< with frame: the range's bounds in it
+  bool kept_whole = false;     ///< a leaf the fill's cost test chose not to split
   uint32_t size() const { return end - begin; }
 };
 
@@ -148,11 +149,10 @@ class Builder {
   std::vector<Range> partition(const Range& r, bool oriented, unsigned depth) {
     const bool halving = depth >= cfg_.max_sah_depth;
     std::vector<Range> ranges{r};
-    std::vector<bool> kept(1, false);  // a leaf the fill's cost test kept whole
     while (ranges.size() < cfg_.width) {
       int pick = -1;
       for (int i = 0; i < int(ranges.size()); ++i)
-        if (ranges[i].size() > cfg_.fill && !kept[i] &&
+        if (ranges[i].size() > cfg_.fill && !ranges[i].kept_whole &&
             (pick < 0 || (halving ? ranges[i].size() > ranges[pick].size()
                                   : ranges[i].aabb.half_area() > ranges[pick].aabb.half_area())))
           pick = i;
@@ -166,13 +166,12 @@ class Builder {
         const float split = left.aabb.half_area() * (k + float(left.size())) +
                             right.aabb.half_area() * (k + float(right.size()));
         if (!(split < chosen.aabb.half_area() * (k + float(chosen.size())))) {
-          kept[pick] = true;  // the same primitives, in a new order: still one leaf
+          ranges[pick].kept_whole = true;  // the same primitives, in a new order: still one leaf
           continue;
         }
       }
       ranges[pick] = left;
       ranges.insert(ranges.begin() + pick + 1, right);
-      kept.insert(kept.begin() + pick + 1, false);
     }
     return ranges;
   }

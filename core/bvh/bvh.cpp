@@ -24,6 +24,7 @@ template <int W>
 size_t BvhOf<W>::use_huge_pages() const {
   size_t granted = hb::use_huge_pages(aabb_nodes) + hb::use_huge_pages(obb_nodes) + hb::use_huge_pages(obb4_nodes) +
                    hb::use_huge_pages(quant_nodes) + hb::use_huge_pages(framed_quant_nodes) +
+                   hb::use_huge_pages(quant_obb_nodes) +
                    hb::use_huge_pages(leaf_refs) + hb::use_huge_pages(leaf_records) +
                    hb::use_huge_pages(curve_ids);
   if (curves) granted += hb::use_huge_pages(*curves);
@@ -38,6 +39,7 @@ uint64_t BvhOf<W>::hash() const {
   if (!obb4_nodes.empty()) fnv_vec(h, obb4_nodes);  // 4-wide hierarchies keep their hashes
   fnv_vec(h, quant_nodes);
   if (!framed_quant_nodes.empty()) fnv_vec(h, framed_quant_nodes);  // other layouts keep their hashes
+  if (!quant_obb_nodes.empty()) fnv_vec(h, quant_obb_nodes);
   fnv_vec(h, leaf_refs);
   if (!leaf_records.empty()) fnv_vec(h, leaf_records);  // the paper's layouts keep their hashes
   fnv_vec(h, curve_ids);

@@ -12,6 +12,7 @@
 
 #include "core/bvh/layout/aabb_node.h"
 #include "core/bvh/layout/obb_node.h"
+#include "core/bvh/layout/quant_obb_node.h"
 #include "core/bvh/layout/quant_node.h"
 #include "core/bvh/memory_bytes.h"
 #include "core/curve/bezier.h"
@@ -77,6 +78,9 @@ struct BvhOf {
   /// Quantized nodes with their own frames (NodeType::quant_framed), in a
   /// hierarchy written with LayoutConfig::framed_quant instead of quant_nodes.
   std::vector<FramedQuantNode<W>> framed_quant_nodes;
+  /// Quantized OBB nodes, in a hierarchy written with LayoutConfig::quant_obb
+  /// instead of obb_nodes and obb4_nodes: there NodeType::obb names these.
+  std::vector<QuantOBBNode<W>> quant_obb_nodes;
   /// The paper's leaves: their references (curve fields index `curves`),
   /// then kLeafRefPadding copies of the last one, which traversal's prefetch
   /// reads. Empty for boxed leaves.
@@ -106,6 +110,7 @@ struct BvhOf {
     add_nodes<FramedQuantNode<W>>(m, framed_quant_nodes.size());
     add_nodes<OBBNode<W>>(m, obb_nodes.size());
     add_nodes<OBBNode<4>>(m, obb4_nodes.size());
+    add_nodes<QuantOBBNode<W>>(m, quant_obb_nodes.size());
     m.leaf = leaf_refs.size() * sizeof(SegmentRef) + leaf_records.size();
     m.curves = (curves ? curves->size() * sizeof(Curve) : 0) + curve_ids.capacity() * sizeof(uint32_t);
     return m;

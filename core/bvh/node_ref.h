@@ -12,7 +12,7 @@ inline constexpr int kMaxWidth = 8;
 
 enum class NodeType : uint8_t {
   aabb = 0,   ///< AABBNode4, 128 B
-  obb = 1,    ///< OBBNode4, 224 B
+  obb = 1,    ///< OBBNode4, 224 B (a QuantOBBNode in a hierarchy of those)
   quant = 2,  ///< QuantNode4, 56 B
   leaf = 3,   ///< run of SegmentRefs in the leaf array
   empty = 4,  ///< unused child slot

@@ -1,9 +1,12 @@
 #include "core/bvh/node_writer.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <limits>
 #include <string>
 
+#include "core/bvh/build_prim.h"
 #include "core/bvh/leaf_boxes.h"
 #include "core/error.h"
 
@@ -22,6 +25,42 @@ void obb_to_unit_box(const OrientedBox& obb, float m[3][4]) {
 }
 
 namespace {
+
+/// A frame's rotation as a quantized OBB node stores it: m[a][k] is
+/// coordinate a of the frame's axis k.
+void rotation_of(const Frame& f, float (&m)[3][3]) {
+  const Vec3f axes[3] = {f.vx, f.vy, f.vz};
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a) m[a][k] = axes[k][a];
+}
+
+/// A box in a quantized OBB node's frame widened by 2^-18 of its extent and
+/// largest coordinate: room for the rounding of the maps into the frame, the
+/// ray's rotation among them.
+Box3f with_rotation_margin(Box3f out) {
+  const float margin =
+      (max_component(max(max(out.lower, -out.lower), max(out.upper, -out.upper))) + max_component(out.extent())) *
+      0x1p-18f;
+  out.lower = out.lower - Vec3f{margin, margin, margin};
+  out.upper = out.upper + Vec3f{margin, margin, margin};
+  return out;
+}
+
+/// The bounds in frame `f` of OBB b's corners, as a quantized OBB node's
+/// rotation takes them there, with the margin.
+Box3f obb_bounds_in(const Frame& f, const OrientedBox& b) {
+  float m[3][3];
+  rotation_of(f, m);
+  Box3f out;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3f corner{(c & 1 ? b.box.upper : b.box.lower).x, (c & 2 ? b.box.upper : b.box.lower).y,
+                       (c & 4 ? b.box.upper : b.box.lower).z};
+    out.extend(rotate_into(m, b.frame.to_world(corner)));
+  }
+  return with_rotation_margin(out);
+}
+
+Box3f intersection(const Box3f& a, const Box3f& b) { return {max(a.lower, b.lower), min(a.upper, b.upper)}; }
 
 template <int W>
 class Writer {
@@ -45,6 +84,7 @@ class Writer {
     const BuildNode& n = tree_.nodes[c.index];
     if (n.child_count > W)
       throw Error("a node of " + std::to_string(n.child_count) + " children in a " + std::to_string(W) + "-wide layout");
+    if (n.oriented && layout_.quant_obb) return write_quant_obb(n);
     if constexpr (W == 8)
       if (n.oriented && n.child_count <= 4) return write_obb<4>(n, bvh_.obb4_nodes, NodeType::obb4);
     if (n.oriented) return write_obb<W>(n, bvh_.obb_nodes, NodeType::obb);
@@ -120,14 +160,13 @@ class Writer {
     return NodeRef::node(type, id);
   }
 
-  /// A quantized node with its own frame: the grid over the union of its
-  /// children's boxes, each child coded in it and written with its box as decoded.
-  NodeRef write_framed_quant(const BuildNode& n) {
-    const uint64_t id = bvh_.framed_quant_nodes.size();
-    bvh_.framed_quant_nodes.emplace_back();
+  /// A framed quantized node's grid over the union of `boxes` (the live
+  /// children's, in whatever frame the node tests them), and their codes in
+  /// it; its references are left for the caller to write.
+  FramedQuantNode<W> framed_codes(const BuildNode& n, const std::array<Box3f, W>& boxes) const {
     FramedQuantNode<W> node{};
     Box3f all;
-    for (int i = 0; i < n.child_count; ++i) all.extend(tree_.child(n, i).aabb);
+    for (int i = 0; i < n.child_count; ++i) all.extend(boxes[i]);
     for (int a = 0; a < 3; ++a) node.start[a] = all.lower[a], node.step[a] = framed_step(all.lower[a], all.upper[a]);
     uint8_t* lower[3] = {node.q.lower_x, node.q.lower_y, node.q.lower_z};
     uint8_t* upper[3] = {node.q.upper_x, node.q.upper_y, node.q.upper_z};
@@ -137,15 +176,83 @@ class Writer {
         node.q.child[i] = NodeRef{};
         continue;
       }
-      const BuildChild& c = tree_.child(n, i);
       for (int a = 0; a < 3; ++a) {
-        lower[a][i] = encode_lower(node.start[a], node.step[a], c.aabb.lower[a]);
-        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], c.aabb.upper[a]);
+        lower[a][i] = encode_lower(node.start[a], node.step[a], boxes[i].lower[a]);
+        upper[a][i] = encode_framed_upper(node.start[a], node.step[a], boxes[i].upper[a]);
       }
-      node.q.child[i] = write(c, false, decode_child_box(node, i));
     }
+    return node;
+  }
+
+  /// A quantized node with its own frame: the grid over the union of its
+  /// children's boxes, each child coded in it and written with its box as decoded.
+  NodeRef write_framed_quant(const BuildNode& n) {
+    const uint64_t id = bvh_.framed_quant_nodes.size();
+    bvh_.framed_quant_nodes.emplace_back();
+    std::array<Box3f, W> boxes;
+    for (int i = 0; i < n.child_count; ++i) boxes[i] = tree_.child(n, i).aabb;
+    FramedQuantNode<W> node = framed_codes(n, boxes);
+    for (int i = 0; i < n.child_count; ++i) node.q.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i));
     bvh_.framed_quant_nodes[id] = node;
     return NodeRef::node(NodeType::quant_framed, id);
+  }
+
+  /// A quantized OBB node: of the world's frame and its children's OBB
+  /// frames, the one in which their boxes cost least (area times
+  /// primitives, as the SAH weighs them), a framed node's codes in it, and
+  /// each child written with its decoded box in that frame (a boxed leaf's
+  /// frame). A child of up to kExactBoundsBelow primitives is bounded by its
+  /// segments, a larger one by the corners of its OBB and of its world box
+  /// (where those bounds meet): a pass over the primitives only near the leaves.
+  NodeRef write_quant_obb(const BuildNode& n) {
+    const uint64_t id = bvh_.quant_obb_nodes.size();
+    bvh_.quant_obb_nodes.emplace_back();
+    auto box_in = [&](const Frame& f, int i) {
+      const BuildChild& c = tree_.child(n, i);
+      if (c.count <= kExactBoundsBelow) {
+        Box3f own;
+        const uint32_t first = first_prim(c);
+        for (uint32_t k = 0; k < c.count; ++k) {
+          const SegmentRef r = tree_.prims[first + k];
+          own.extend(segment_bounds_in(curves_[r.curve()], r, f));
+        }
+        return with_rotation_margin(own);
+      }
+      return intersection(obb_bounds_in(f, tree_.obb(n, i)), obb_bounds_in(f, OrientedBox{Frame{}, c.aabb}));
+    };
+    Frame best_frame;
+    std::array<Box3f, W> boxes;
+    float best = std::numeric_limits<float>::infinity();
+    auto consider = [&](const Frame& f) {
+      std::array<Box3f, W> b;
+      float cost = 0.0f;
+      for (int i = 0; i < n.child_count; ++i)
+        if (const BuildChild& c = tree_.child(n, i); c.count > 0) {
+          b[i] = box_in(f, i);
+          cost += b[i].half_area() * float(c.count);
+        }
+      if (cost < best) best = cost, best_frame = f, boxes = b;
+    };
+    consider(Frame{});
+    for (int i = 0; i < n.child_count; ++i) consider(tree_.obb(n, i).frame);
+    QuantOBBNode<W> node{};
+    node.q = framed_codes(n, boxes);
+    rotation_of(best_frame, node.rot);
+    for (int i = 0; i < n.child_count; ++i) {
+      const OrientedBox frame{best_frame, decode_child_box(node, i)};
+      node.q.q.child[i] = write(tree_.child(n, i), true, tree_.child(n, i).aabb, &frame);
+    }
+    bvh_.quant_obb_nodes[id] = node;
+    return NodeRef::node(NodeType::obb, id);
+  }
+
+  /// Children of fewer primitives get the bounds of their segments in a
+  /// quantized OBB node's frame, larger ones those of their boxes' corners.
+  static constexpr uint32_t kExactBoundsBelow = 256;
+  /// The first primitive below child c (a subtree's are one run of tree_.prims).
+  uint32_t first_prim(BuildChild c) const {
+    while (!c.leaf) c = tree_.child(tree_.nodes[c.index], 0);
+    return c.index;
   }
 
   const BuildTree& tree_;
@@ -227,6 +334,7 @@ BvhOf<W> write_nodes(const BuildTree& tree, std::shared_ptr<const std::vector<Cu
   bvh.obb4_nodes.shrink_to_fit();
   bvh.quant_nodes.shrink_to_fit();
   bvh.framed_quant_nodes.shrink_to_fit();
+  bvh.quant_obb_nodes.shrink_to_fit();
   bvh.leaf_refs.shrink_to_fit();
   bvh.leaf_records.shrink_to_fit();
   store_curves_in_leaf_order(bvh);

@@ -1,7 +1,9 @@
 // Node layouts: turn a BuildTree into the arrays traversal reads. One writer,
 // two settings: full precision (AABB and OBB nodes as the builder chose them),
 // or quantized (Section 3.3, Algorithm 2: AABB nodes whose own box is axis
-// aligned become 56-byte quantized nodes).
+// aligned become 56-byte quantized nodes); and our extensions beside them
+// (LayoutConfig): quantized nodes with their own frame, OBB nodes quantized
+// in one rotation, boxes for every leaf segment.
 #pragma once
 
 #include "core/bvh/build_tree.h"
@@ -15,6 +17,9 @@ struct LayoutConfig {
   /// Quantized nodes keep their own frame (FramedQuantNode, our extension)
   /// instead of the parent's box (the paper's); only with `quantize`.
   bool framed_quant = false;
+  /// Write OBB nodes as quantized OBB nodes (QuantOBBNode, our extension):
+  /// one rotation for all children, chosen among theirs, and 8-bit boxes in it.
+  bool quant_obb = false;
   /// Give every segment a box in its leaf's frame (leaf_boxes.h), our
   /// extension; the paper's leaves hold references only.
   LeafLayout leaf = LeafLayout::refs;

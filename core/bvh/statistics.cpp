@@ -51,6 +51,7 @@ struct Walker {
         return walk_quant(n.q, area, [&](int i) { return decode_child_box(n, i); });
       }
       case NodeType::obb:
+        if (!bvh.quant_obb_nodes.empty()) return walk_quant_obb(bvh.quant_obb_nodes[ref.index()], area);
         return walk_obb(bvh.obb_nodes[ref.index()], area);
       case NodeType::obb4:
         return walk_obb(bvh.obb4_nodes[ref.index()], area);
@@ -79,6 +80,17 @@ struct Walker {
     unsigned d = 0;
     for (int i = 0; i < N; ++i)
       if (!n.child[i].is_empty()) d = std::max(d, walk(n.child[i], Box3f{}, obb_half_area(n, i)));
+    return d + 1;
+  }
+
+  /// A quantized OBB node, its children's boxes as decoded (in its frame).
+  unsigned walk_quant_obb(const QuantOBBNode<W>& n, double area) {
+    ++s.obb_nodes;
+    s.sah_cost += costs.obb_node * area;
+    unsigned d = 0;
+    for (int i = 0; i < W; ++i)
+      if (!n.q.q.child[i].is_empty())
+        d = std::max(d, walk(n.q.q.child[i], Box3f{}, decode_child_box(n, i).half_area()));
     return d + 1;
   }
 };

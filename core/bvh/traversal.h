@@ -51,6 +51,8 @@ void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCo
   constexpr bool Boxes = Leaf != LeafLayout::refs;
   const NodePrefetch<W, Leaf> prefetch_node(bvh);
   const LeafTest<Count, Simd, Leaf, W, Cull> visit_leaf(bvh);
+  // Its OBB nodes are quantized ones: the same for every visit, so predicted.
+  const bool quant_obb = !bvh.quant_obb_nodes.empty();
   auto needs_frame = [](NodeRef c) {
     return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
@@ -92,6 +94,7 @@ void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCo
       case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
         if (W == 8 && ref.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref.index()], r, tfar, f);
+        else if (quant_obb) visit_quant_obb<Simd, Leaf>(bvh.quant_obb_nodes[ref.index()], r, tfar, f);
         else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref.index()], r, tfar, f);
         break;
       case NodeType::leaf:

@@ -6,6 +6,7 @@
 // held to a stated agreement rate on the grazing rays instead.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -87,16 +88,24 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
     if (std::string(rc.name) != "degenerate") {
       EXPECT_GT(hits, rc.rays.size() / 10) << rc.name << ": too few hits to mean anything";
     }
-    std::vector<std::pair<const VariantInfo*, bool>> runs;  // (variant, Embree's 8-ray packets)
+    // (variant, options): Embree also with 8-ray packets, ours also with
+    // quantized OBB nodes (whose boxes' margins must hold on these rays too),
+    // 4-wide and 8-wide with axis-coded leaf boxes.
+    std::vector<std::pair<const VariantInfo*, nlohmann::json>> runs;
     for (const VariantInfo& info : variant_registry()) {
-      runs.push_back({&info, false});
-      if (!info.exact) runs.push_back({&info, true});
+      runs.push_back({&info, nlohmann::json::object()});
+      if (!info.exact) runs.push_back({&info, {{"packets", true}}});
+      if (std::any_of(info.options.begin(), info.options.end(),
+                      [](const VariantOption& o) { return o.key == "obb_node"; })) {
+        runs.push_back({&info, {{"obb_node", "quantized"}}});
+        runs.push_back({&info, {{"obb_node", "quantized"}, {"width", 8}, {"leaf", "axis-obbs"}}});
+      }
     }
-    for (const auto& [info_ptr, packets] : runs) {
+    for (const auto& [info_ptr, options] : runs) {
       const VariantInfo& info = *info_ptr;
       VariantParams p;
       if (info.uses_theta) p.theta = 0.025f;
-      if (packets) p.options["packets"] = true;
+      p.options = options;
       std::unique_ptr<Variant> v = info.make();
       v->build(curves, p);
       std::vector<Hit> got(rc.rays.size());
@@ -106,7 +115,8 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
         continue;
       }
       if (info.exact) {
-        EXPECT_TRUE(test::same_hits(rc.rays, truth, got, 0.0f)) << info.name << " on " << rc.name << " rays";
+        EXPECT_TRUE(test::same_hits(rc.rays, truth, got, 0.0f))
+            << info.name << " " << options.dump() << " on " << rc.name << " rays";
       } else if (std::string(rc.name) == "grazing") {
         // Embree's ribbons face the ray, ours are round: at the silhouette
         // they may differ. Threshold: hit/miss agrees on 90% of grazing rays.

@@ -77,9 +77,11 @@ struct Case {
   std::string sah = "ours";   ///< option "sah": "embree" for Embree's hair builder's costs
   unsigned fill = 0;          ///< option "fill": split children of more than this while slots are free
   unsigned fill_cost = 16;    ///< option "fill_cost" (with fill): 0 splits always
+  std::string obb_node = "full";  ///< option "obb_node": "quantized" for quantized OBB nodes
   friend void PrintTo(const Case& c, std::ostream* os) {
     *os << c.variant << " on " << c.scene << " (leaf " << c.leaf << ", size " << c.leaf_size << ", width " << c.width
-        << ", quant_frame " << c.quant_frame << ", cull " << c.cull << ", sah " << c.sah << ", fill " << c.fill << " cost " << c.fill_cost << ")";
+        << ", quant_frame " << c.quant_frame << ", cull " << c.cull << ", sah " << c.sah << ", fill " << c.fill << " cost " << c.fill_cost
+        << ", obb_node " << c.obb_node << ")";
   }
 };
 
@@ -92,12 +94,22 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   // paper's node sizes at width 4, twice the children's bytes at width 8.
   EXPECT_EQ(r.memory.aabb, b.aabb_nodes.capacity() * (W == 4 ? 128 : 256));
   // (An 8-wide hierarchy's OBB nodes of up to four children at the 4-wide size.)
-  EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224);
+  // (Or quantized OBB nodes, 120 B and 176 B, in place of both.)
+  EXPECT_EQ(r.memory.obb, b.obb_nodes.capacity() * (W == 4 ? 224 : 448) + b.obb4_nodes.capacity() * 224 +
+                              b.quant_obb_nodes.capacity() * (W == 4 ? 120 : 176));
+  if (c.obb_node == "quantized") {
+    EXPECT_TRUE(b.obb_nodes.empty() && b.obb4_nodes.empty());
+    // (Woop's OBBs appear on every scene; inner-only ones need a tree of full levels.)
+    if (obb == ObbPlacement::anywhere) { EXPECT_GT(b.quant_obb_nodes.size(), 0u) << c.variant << " θ " << theta; }
+  } else {
+    EXPECT_TRUE(b.quant_obb_nodes.empty());
+  }
   if (W == 4) { EXPECT_TRUE(b.obb4_nodes.empty()); }
   // Woop's OBBs sit above leaves too, so an 8-wide one of more than a few
   // nodes has some of up to four children: the obb4 path is exercised
   // (unless filled: then only nodes of at most 4 primitives are).
-  if (W == 8 && obb == ObbPlacement::anywhere && c.fill == 0 && b.obb_nodes.size() + b.obb4_nodes.size() > 8) {
+  if (W == 8 && obb == ObbPlacement::anywhere && c.fill == 0 && c.obb_node == "full" &&
+      b.obb_nodes.size() + b.obb4_nodes.size() > 8) {
     EXPECT_GT(b.obb4_nodes.size(), 0u) << c.variant << " θ " << theta;
   }
   EXPECT_EQ(r.memory.quant, b.quant_nodes.capacity() * (W == 4 ? 56 : 112) +
@@ -142,7 +154,7 @@ void check_arrays(const BvhOf<W>& b, const BuildReport& r, const Scene& s, const
   }
   EXPECT_EQ(first, b.leaf_ref_count());
   EXPECT_EQ(*r.aabb_nodes, b.aabb_nodes.size());
-  EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size() + b.obb4_nodes.size());
+  EXPECT_EQ(*r.obb_nodes, b.obb_nodes.size() + b.obb4_nodes.size() + b.quant_obb_nodes.size());
   EXPECT_EQ(*r.quant_nodes, b.quant_nodes.size() + b.framed_quant_nodes.size());
 }
 
@@ -165,6 +177,7 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     p.options["cull"] = c.cull;
     p.options["sah"] = c.sah;
     if (c.fill) p.options["fill"] = c.fill, p.options["fill_cost"] = c.fill_cost;
+    if (c.obb_node != "full") p.options["obb_node"] = c.obb_node;
     std::unique_ptr<Variant> v = info.make();
     v->build(s.curves, p);
     // The scalar reference kernels: the SIMD ones must give their hits bit for bit.
@@ -264,6 +277,7 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   if (i.param.cull != "on") n += "_nocull";
   if (i.param.sah != "ours") n += "_sah_" + i.param.sah;
   if (i.param.fill) n += "_fill" + std::to_string(i.param.fill) + "_cost" + std::to_string(i.param.fill_cost);
+  if (i.param.obb_node != "full") n += "_qobb";
   std::replace(n.begin(), n.end(), '-', '_');
   return n;
 }
@@ -306,6 +320,15 @@ INSTANTIATE_TEST_SUITE_P(WideFramedQuant, VariantTest, ::testing::ValuesIn(frame
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantAxis, VariantTest, ::testing::ValuesIn(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantBoxed, VariantTest, ::testing::ValuesIn(framed_cases({"curly"}, "boxes", 8, 8)), case_name);
 INSTANTIATE_TEST_SUITE_P(WideFramedQuantFilled, VariantTest, ::testing::ValuesIn(filled(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8), 2, 16)), case_name);
+// Quantized OBB nodes (option obb_node), 4- and 8-wide, with the paper's and with boxed leaves, filled too.
+std::vector<Case> quant_obb(std::vector<Case> cs) {
+  for (Case& c : cs) c.obb_node = "quantized";
+  return cs;
+}
+INSTANTIATE_TEST_SUITE_P(QuantObb, VariantTest, ::testing::ValuesIn(quant_obb(cases(true, {"random", "wavy", "curly", "fur"}))), case_name);
+INSTANTIATE_TEST_SUITE_P(WideQuantObbAxis, VariantTest, ::testing::ValuesIn(quant_obb(cases(true, {"random", "fur"}, "axis-obbs", 16, 8))), case_name);
+INSTANTIATE_TEST_SUITE_P(WideQuantObbBoxed, VariantTest, ::testing::ValuesIn(quant_obb(cases(true, {"curly"}, "boxes", 8, 8))), case_name);
+INSTANTIATE_TEST_SUITE_P(WideQuantObbFilled, VariantTest, ::testing::ValuesIn(quant_obb(filled(framed_cases({"curly", "fur"}, "axis-obbs", 16, 8), 1, 0))), case_name);
 
 // Embree intersects its own ribbons, so its hits are compared by rate: on
 // coherent rays hit/miss must agree for at least 99% of rays, and common hits

@@ -56,6 +56,26 @@ template <bool Simd, QuantFrames Quant, LeafLayout Leaf, int W>
   }
 }
 
+/// A quantized OBB node: the ray rotated into its frame, then its children
+/// tested as a framed quantized node's; a boxed leaf gets the rotated ray in
+/// its decoded box.
+template <bool Simd, LeafLayout Leaf, int W>
+[[gnu::always_inline]] inline void visit_quant_obb(const QuantOBBNode<W>& n, const RayPrecomp& r, float tfar,
+                                                   Found<W>& f) {
+  constexpr bool Boxes = Leaf != LeafLayout::refs;
+  const RayPrecomp local = rotated_ray(r, n);
+  DecodedBoxes<W> boxes;
+  ChildHits<W> h = Simd ? intersect_children_simd(n.q, local, tfar, boxes)
+                        : intersect_children_scalar(n.q, local, tfar, boxes);
+  for (int m = h.mask; m; m &= m - 1) {
+    int i = __builtin_ctz(m);
+    f.ref[f.n] = n.q.q.child[i];
+    f.entry[f.n] = h.entry[i];
+    if (Boxes && n.q.q.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(local, boxes, i));
+    ++f.n;
+  }
+}
+
 /// The children of an OBB node of N slots that the ray enters, into `f`
 /// (with boxed leaves, each with the ray in its box: read only for leaves).
 template <bool Simd, LeafLayout Leaf, int N, int W>

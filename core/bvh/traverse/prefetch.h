@@ -20,18 +20,20 @@ class NodePrefetch {
       // Indexed by the reference's type (0 … 7; obb4 only in 8-wide hierarchies,
       // empty and the unused type never pushed).
       : base_{reinterpret_cast<const char*>(bvh.aabb_nodes.data()),
-              reinterpret_cast<const char*>(bvh.obb_nodes.data()),
+              bvh.quant_obb_nodes.empty() ? reinterpret_cast<const char*>(bvh.obb_nodes.data())
+                                          : reinterpret_cast<const char*>(bvh.quant_obb_nodes.data()),
               reinterpret_cast<const char*>(bvh.quant_nodes.data()),
               Boxes ? reinterpret_cast<const char*>(bvh.leaf_records.data())
                     : reinterpret_cast<const char*>(bvh.leaf_refs.data()),
               nullptr,
               reinterpret_cast<const char*>(bvh.obb4_nodes.data()),
               reinterpret_cast<const char*>(bvh.framed_quant_nodes.data()),
-              nullptr} {}
+              nullptr},
+        stride_(bvh.quant_obb_nodes.empty() ? kStride : kStrideQuantObb) {}
 
   [[gnu::always_inline]] void operator()(NodeRef c) const {
     const unsigned t = unsigned(c.bits & 7u);  // empty children are never pushed
-    const char* p = base_[t] + (c.bits >> kShift[t]) * kStride[t];
+    const char* p = base_[t] + (c.bits >> kShift[t]) * stride_[t];
     __builtin_prefetch(p);
     __builtin_prefetch(p + 64);
     __builtin_prefetch(p + 128);
@@ -51,8 +53,12 @@ class NodePrefetch {
   // bytes on, the last line of a 4-wide OBB node (past the end of the smaller
   // nodes, and at width 8 the line asked for above); at width 8 a boxed
   // leaf's fifth line instead.
+  /// The same where OBB references name quantized OBB nodes.
+  static constexpr unsigned kStrideQuantObb[8] = {kStride[0], sizeof(QuantOBBNode<W>), kStride[2], kStride[3],
+                                                  kStride[4], kStride[5], kStride[6], kStride[7]};
   static constexpr unsigned kMore[8] = {192, 192, 192, Boxes && W == 8 ? 256u : 192u, 0, 192, 192, 0};
   const char* const base_[8];
+  const unsigned* const stride_;  ///< kStride, or kStrideQuantObb where the hierarchy has those nodes
 };
 
 }  // namespace hb::detail

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/bvh/bvh.h"
@@ -59,6 +60,10 @@ class BvhChecker {
         for (NodeRef c : bvh_.framed_quant_nodes[ref.index()].q.child) collect(c, out);
         return;
       case NodeType::obb:
+        if (!bvh_.quant_obb_nodes.empty()) {
+          for (NodeRef c : bvh_.quant_obb_nodes[ref.index()].q.q.child) collect(c, out);
+          return;
+        }
         for (NodeRef c : bvh_.obb_nodes[ref.index()].child) collect(c, out);
         return;
       case NodeType::obb4:
@@ -93,6 +98,45 @@ class BvhChecker {
                  ": " + std::to_string(q - rr) + " .. " + std::to_string(q + rr) + ")");
         }
       }
+    }
+  }
+
+  /// Child i's primitives in its decoded box in the node's frame: every
+  /// control point, with its radius along each of the frame's (unit) axes,
+  /// up to rounding.
+  void check_in_quant_obb(NodeRef child, const QuantOBBNode<W>& n, int i) {
+    const Box3f b = decode_child_box(n, i);
+    const float scale = std::max(max_component(max(max(b.lower, -b.lower), max(b.upper, -b.upper))),
+                                 max_component(b.extent()));
+    std::vector<SegmentRef> prims;
+    collect(child, prims);
+    for (SegmentRef r : prims)
+      for (const Vec4f& p : prim_curve(r).cp) {
+        const Vec3f q = rotate_into(n.rot, p.xyz());
+        for (int k = 0; k < 3; ++k)
+          if (q[k] - p.w < b.lower[k] - 1e-5f * scale || q[k] + p.w > b.upper[k] + 1e-5f * scale)
+            return fail("quantized OBB child does not hold curve " + std::to_string(r.curve()) + " (axis " +
+                        std::to_string(k) + ")");
+      }
+  }
+
+  void walk_quant_obb(const QuantOBBNode<W>& n, int depth) {
+    count_children(n.q.q);
+    if (obb_ == ObbPlacement::never) fail("OBB node where the policy allows none");
+    if (n.unused != 0) fail("quantized OBB node with nonzero padding");
+    for (int k = 0; k < 3; ++k) {
+      const float len2 = n.rot[0][k] * n.rot[0][k] + n.rot[1][k] * n.rot[1][k] + n.rot[2][k] * n.rot[2][k];
+      if (!(std::fabs(len2 - 1.0f) < 1e-4f)) fail("quantized OBB node whose frame has an axis not of unit length");
+    }
+    for (int a = 0; a < 3; ++a)
+      if (!(n.q.step[a] >= 0.0f)) fail("quantized OBB node with a negative step");
+    for (int i = 0; i < W; ++i) {
+      const NodeRef c = n.q.q.child[i];
+      if (obb_ == ObbPlacement::inner_only && !is_inner(c))
+        fail("OBB node with a leaf or empty child under the inner-only policy");
+      if (c.is_empty()) continue;
+      check_in_quant_obb(c, n, i);
+      walk(c, true, Box3f{}, nullptr, i, depth + 1);
     }
   }
 
@@ -193,6 +237,11 @@ class BvhChecker {
         return;
       }
       case NodeType::obb: {
+        if (!bvh_.quant_obb_nodes.empty()) {
+          if (!bvh_.obb_nodes.empty() || !bvh_.obb4_nodes.empty())
+            fail("quantized and full OBB nodes in one hierarchy");
+          return walk_quant_obb(bvh_.quant_obb_nodes[ref.index()], depth);
+        }
         const OBBNode<W>& n = bvh_.obb_nodes[ref.index()];
         // An 8-wide hierarchy keeps the OBB nodes of up to four children as obb4.
         if (W == 8 && live_children(n) <= 4) fail("8-wide OBB node of four children or fewer (an obb4 node's)");
@@ -248,6 +297,9 @@ std::vector<NodeRef> leaves_in_array_order(const BvhOf<W>& bvh) {
   add(bvh.quant_nodes);
   for (const auto& n : bvh.framed_quant_nodes)
     for (NodeRef c : n.q.child)
+      if (c.type() == NodeType::leaf) leaves.push_back(c);
+  for (const auto& n : bvh.quant_obb_nodes)
+    for (NodeRef c : n.q.q.child)
       if (c.type() == NodeType::leaf) leaves.push_back(c);
   if (bvh.root.type() == NodeType::leaf) leaves.push_back(bvh.root);
   std::sort(leaves.begin(), leaves.end(), [](NodeRef a, NodeRef b) { return a.leaf_first() < b.leaf_first(); });
