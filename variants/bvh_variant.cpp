@@ -86,9 +86,10 @@ void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std
   tbb::combinable<TraversalCounters> per_thread;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
     TraversalCounters local;
+    const TraversalContext<W, Count, Simd, Leaf, Cull> ctx(bvh);
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
-      traverse_as<W, Count, Simd, Quant, Leaf, Cull>(bvh, RayPrecomp(rays[i]), hits[i], local);
+      traverse_as<W, Count, Simd, Quant, Leaf, Cull>(ctx, RayPrecomp(rays[i]), hits[i], local);
     }
     if constexpr (Count) per_thread.local() += local;
   });

@@ -38,6 +38,20 @@ TraversalLayout traversal_layout(const BvhOf<W>& bvh) {
   return {q, bvh.leaf_layout};
 }
 
+/// What traversal reads of a hierarchy besides its nodes (the prefetch's
+/// tables, the leaf test's arrays, whether its OBB nodes are quantized),
+/// made once for a run of rays (a variant's tile), not once a ray.
+template <int W, bool Count, bool Simd, LeafLayout Leaf, bool Cull = true>
+struct TraversalContext {
+  const BvhOf<W>& bvh;
+  detail::NodePrefetch<W, Leaf> prefetch_node;
+  detail::LeafTest<Count, Simd, Leaf, W, Cull> visit_leaf;
+  bool quant_obb;  ///< the same for every visit, so the branch on it is predicted
+
+  explicit TraversalContext(const BvhOf<W>& b)
+      : bvh(b), prefetch_node(b), visit_leaf(b), quant_obb(!b.quant_obb_nodes.empty()) {}
+};
+
 /// Closest hit of one ray through a hierarchy of that layout (Quant, Leaf):
 /// only the paper's quantized nodes and boxed leaves keep frames, so the
 /// others skip all work for them. It descends into the nearest child directly
@@ -45,14 +59,15 @@ TraversalLayout traversal_layout(const BvhOf<W>& bvh) {
 /// a parallel array. Cull false drops the leaves' hull cull (an ablation:
 /// the paper's leaf test); the hits are the same.
 template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
-void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
+void traverse_as(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, const RayPrecomp& r, Hit& hit,
+                 TraversalCounters& counters) {
   using namespace detail;
+  const BvhOf<W>& bvh = ctx.bvh;
   if (bvh.root.is_empty() || !r.valid()) return;
   constexpr bool Boxes = Leaf != LeafLayout::refs;
-  const NodePrefetch<W, Leaf> prefetch_node(bvh);
-  const LeafTest<Count, Simd, Leaf, W, Cull> visit_leaf(bvh);
-  // Its OBB nodes are quantized ones: the same for every visit, so predicted.
-  const bool quant_obb = !bvh.quant_obb_nodes.empty();
+  const NodePrefetch<W, Leaf>& prefetch_node = ctx.prefetch_node;
+  const LeafTest<Count, Simd, Leaf, W, Cull>& visit_leaf = ctx.visit_leaf;
+  const bool quant_obb = ctx.quant_obb;
   auto needs_frame = [](NodeRef c) {
     return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
   };
@@ -113,6 +128,12 @@ void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCo
     ref = stack[sp].ref;
     if (needs_frame(ref)) frame = frames[sp];
   }
+}
+
+/// The same, its context made for this one ray.
+template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
+void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
+  traverse_as<W, Count, Simd, Quant, Leaf, Cull>(TraversalContext<W, Count, Simd, Leaf, Cull>(bvh), r, hit, counters);
 }
 
 /// Calls f.template operator()<Quant, Leaf>() for the layout's constants, so

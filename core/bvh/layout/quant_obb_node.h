@@ -5,7 +5,9 @@
 // framed quantized node's, in the frame.
 #pragma once
 
+#if defined(__FMA__)
 #include <immintrin.h>
+#endif
 
 #include <cmath>
 #include <cstddef>

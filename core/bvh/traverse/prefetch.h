@@ -29,7 +29,8 @@ class NodePrefetch {
               reinterpret_cast<const char*>(bvh.obb4_nodes.data()),
               reinterpret_cast<const char*>(bvh.framed_quant_nodes.data()),
               nullptr},
-        stride_(bvh.quant_obb_nodes.empty() ? kStride : kStrideQuantObb) {}
+        stride_{kStride[0], bvh.quant_obb_nodes.empty() ? kStride[1] : unsigned(sizeof(QuantOBBNode<W>)),
+                kStride[2], kStride[3], kStride[4], kStride[5], kStride[6], kStride[7]} {}
 
   [[gnu::always_inline]] void operator()(NodeRef c) const {
     const unsigned t = unsigned(c.bits & 7u);  // empty children are never pushed
@@ -53,12 +54,11 @@ class NodePrefetch {
   // bytes on, the last line of a 4-wide OBB node (past the end of the smaller
   // nodes, and at width 8 the line asked for above); at width 8 a boxed
   // leaf's fifth line instead.
-  /// The same where OBB references name quantized OBB nodes.
-  static constexpr unsigned kStrideQuantObb[8] = {kStride[0], sizeof(QuantOBBNode<W>), kStride[2], kStride[3],
-                                                  kStride[4], kStride[5], kStride[6], kStride[7]};
   static constexpr unsigned kMore[8] = {192, 192, 192, Boxes && W == 8 ? 256u : 192u, 0, 192, 192, 0};
   const char* const base_[8];
-  const unsigned* const stride_;  ///< kStride, or kStrideQuantObb where the hierarchy has those nodes
+  /// kStride, with the quantized OBB nodes' size where the hierarchy has them
+  /// (made once for a run of rays, with TraversalContext).
+  const unsigned stride_[8];
 };
 
 }  // namespace hb::detail
