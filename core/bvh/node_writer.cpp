@@ -26,14 +26,6 @@ void obb_to_unit_box(const OrientedBox& obb, float m[3][4]) {
 
 namespace {
 
-/// A frame's rotation as a quantized OBB node stores it: m[a][k] is
-/// coordinate a of the frame's axis k.
-void rotation_of(const Frame& f, float (&m)[3][3]) {
-  const Vec3f axes[3] = {f.vx, f.vy, f.vz};
-  for (int k = 0; k < 3; ++k)
-    for (int a = 0; a < 3; ++a) m[a][k] = axes[k][a];
-}
-
 /// A box in a quantized OBB node's frame widened by 2^-18 of its extent and
 /// largest coordinate: room for the rounding of the maps into the frame, the
 /// ray's rotation among them.

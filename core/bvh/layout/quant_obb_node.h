@@ -32,6 +32,14 @@ struct alignas(8) QuantOBBNode {
 };
 static_assert(sizeof(QuantOBBNode<4>) == 120 && sizeof(QuantOBBNode<8>) == 176);
 
+/// A frame's rotation as a quantized OBB node stores it: m[a][k] is
+/// coordinate a of the frame's axis k.
+inline void rotation_of(const Frame& f, float (&m)[3][3]) {
+  const Vec3f axes[3] = {f.vx, f.vy, f.vz};
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a) m[a][k] = axes[k][a];
+}
+
 /// A point in the frame's coordinates, in the fused operations the ray's
 /// rotation performs (std::fma rounds once, as vfmadd does).
 inline Vec3f rotate_into(const float (&m)[3][3], Vec3f p) {

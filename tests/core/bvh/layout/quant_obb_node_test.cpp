@@ -19,18 +19,11 @@ Frame random_frame(Rng& rng) {
   return Frame::from_z({rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
 }
 
-template <int W>
-void set_rotation(QuantOBBNode<W>& n, const Frame& f) {
-  const Vec3f axes[3] = {f.vx, f.vy, f.vz};
-  for (int k = 0; k < 3; ++k)
-    for (int a = 0; a < 3; ++a) n.rot[a][k] = axes[k][a];
-}
-
 TEST(QuantObbNode, RotatedRayIsTheScalarRotationBitForBit) {
   Rng rng(5, 0);
   for (int trial = 0; trial < 2000; ++trial) {
     QuantOBBNode<8> n{};
-    set_rotation(n, random_frame(rng));
+    rotation_of(random_frame(rng), n.rot);
     const RayPrecomp r(test::random_ray(rng));
     const RayPrecomp local = rotated_ray(r, n);
     const Vec3f o = rotate_into(n.rot, r.ray.org), d = rotate_into(n.rot, r.ray.dir);
@@ -52,7 +45,7 @@ TEST(QuantObbNode, FindsTheChildAroundARaysPoint) {
   Rng rng(9, 0);
   for (int trial = 0; trial < 500; ++trial) {
     QuantOBBNode<8> n{};
-    set_rotation(n, random_frame(rng));
+    rotation_of(random_frame(rng), n.rot);
     Ray ray = test::random_ray(rng);
     ray.tfar = std::numeric_limits<float>::infinity();  // every child's point within reach
     const RayPrecomp r(ray);
