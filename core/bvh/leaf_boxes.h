@@ -58,8 +58,8 @@ static_assert(obb_rotation_bytes(LeafLayout::obbs) + 12 == leaf_code_bytes(LeafL
 /// unit box stays invertible. OBB nodes' matrices (obb_to_unit_box) and the
 /// frames of boxed leaves use this same map.
 inline Vec3f unit_scale(const Box3f& b) {
-  const Vec3f lo = b.lower, ext = b.extent();
-  const float floor = max_component(max(max(lo, -lo), max(b.upper, -b.upper))) * 0x1p-20f + 0x1p-100f;
+  const Vec3f ext = b.extent();
+  const float floor = b.largest_magnitude() * 0x1p-20f + 0x1p-100f;
   return {1.0f / std::max(ext.x, floor), 1.0f / std::max(ext.y, floor), 1.0f / std::max(ext.z, floor)};
 }
 

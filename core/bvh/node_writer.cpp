@@ -30,9 +30,7 @@ namespace {
 /// largest coordinate: room for the rounding of the maps into the frame, the
 /// ray's rotation among them.
 Box3f with_rotation_margin(Box3f out) {
-  const float margin =
-      (max_component(max(max(out.lower, -out.lower), max(out.upper, -out.upper))) + max_component(out.extent())) *
-      0x1p-18f;
+  const float margin = (out.largest_magnitude() + max_component(out.extent())) * 0x1p-18f;
   out.lower = out.lower - Vec3f{margin, margin, margin};
   out.upper = out.upper + Vec3f{margin, margin, margin};
   return out;
@@ -152,18 +150,18 @@ class Writer {
     return NodeRef::node(type, id);
   }
 
-  /// A framed quantized node's grid over the union of `boxes` (the live
-  /// children's, in whatever frame the node tests them), and their codes in
-  /// it; its references are left for the caller to write.
-  FramedQuantNode<W> framed_codes(const BuildNode& n, const std::array<Box3f, W>& boxes) const {
+  /// A framed quantized node's grid over the union of the first `count` of
+  /// `boxes` (the live children's, in whatever frame the node tests them),
+  /// and their codes in it; its references are left for the caller to write.
+  static FramedQuantNode<W> framed_codes(int count, const std::array<Box3f, W>& boxes) {
     FramedQuantNode<W> node{};
     Box3f all;
-    for (int i = 0; i < n.child_count; ++i) all.extend(boxes[i]);
+    for (int i = 0; i < count; ++i) all.extend(boxes[i]);
     for (int a = 0; a < 3; ++a) node.start[a] = all.lower[a], node.step[a] = framed_step(all.lower[a], all.upper[a]);
     uint8_t* lower[3] = {node.q.lower_x, node.q.lower_y, node.q.lower_z};
     uint8_t* upper[3] = {node.q.upper_x, node.q.upper_y, node.q.upper_z};
     for (int i = 0; i < W; ++i) {
-      if (i >= n.child_count) {  // empty slot: lower above upper, no child
+      if (i >= count) {  // empty slot: lower above upper, no child
         for (int a = 0; a < 3; ++a) lower[a][i] = 255, upper[a][i] = 0;
         node.q.child[i] = NodeRef{};
         continue;
@@ -183,7 +181,7 @@ class Writer {
     bvh_.framed_quant_nodes.emplace_back();
     std::array<Box3f, W> boxes;
     for (int i = 0; i < n.child_count; ++i) boxes[i] = tree_.child(n, i).aabb;
-    FramedQuantNode<W> node = framed_codes(n, boxes);
+    FramedQuantNode<W> node = framed_codes(n.child_count, boxes);
     for (int i = 0; i < n.child_count; ++i) node.q.child[i] = write(tree_.child(n, i), false, decode_child_box(node, i));
     bvh_.framed_quant_nodes[id] = node;
     return NodeRef::node(NodeType::quant_framed, id);
@@ -228,7 +226,7 @@ class Writer {
     consider(Frame{});
     for (int i = 0; i < n.child_count; ++i) consider(tree_.obb(n, i).frame);
     QuantOBBNode<W> node{};
-    node.q = framed_codes(n, boxes);
+    node.q = framed_codes(n.child_count, boxes);
     rotation_of(best_frame, node.rot);
     for (int i = 0; i < n.child_count; ++i) {
       const OrientedBox frame{best_frame, decode_child_box(node, i)};

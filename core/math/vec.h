@@ -68,6 +68,9 @@ struct Box3f {
   constexpr bool empty() const { return lower.x > upper.x || lower.y > upper.y || lower.z > upper.z; }
   constexpr Vec3f extent() const { return upper - lower; }
   constexpr Vec3f center() const { return (lower + upper) * 0.5f; }
+  /// The largest |coordinate| of either corner: the scale of the rounding
+  /// errors of maps into or out of the box.
+  constexpr float largest_magnitude() const { return max_component(max(max(lower, -lower), max(upper, -upper))); }
   /// Half the surface area: the SAH's measure of how likely a ray hits the box.
   constexpr float half_area() const {
     if (empty()) return 0.0f;

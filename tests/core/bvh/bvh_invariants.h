@@ -106,8 +106,7 @@ class BvhChecker {
   /// up to rounding.
   void check_in_quant_obb(NodeRef child, const QuantOBBNode<W>& n, int i) {
     const Box3f b = decode_child_box(n, i);
-    const float scale = std::max(max_component(max(max(b.lower, -b.lower), max(b.upper, -b.upper))),
-                                 max_component(b.extent()));
+    const float scale = std::max(b.largest_magnitude(), max_component(b.extent()));
     std::vector<SegmentRef> prims;
     collect(child, prims);
     for (SegmentRef r : prims)
