@@ -130,7 +130,13 @@ HairModel densify(const HairModel& guides, const DensifyOptions& o) {
         const float s = n > 1 ? float(i) / float(n - 1) : 0.0f;
         const float scale = 1.0f + (o.tip_spread - 1.0f) * s;
         Vec3f q = p[i].xyz() + offset * scale;
-        if (i > 0) q = q + Vec3f(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * jitter;
+        if (i > 0) {
+          // Drawn one by one, z first: the order of a call's arguments is
+          // unspecified (clang's is not GCC's), and this is the order GCC drew
+          // them in when the published models were made.
+          const float dz = rng.uniform(-1, 1), dy = rng.uniform(-1, 1), dx = rng.uniform(-1, 1);
+          q = q + Vec3f(dx, dy, dz) * jitter;
+        }
         follower[i] = Vec4f(q, p[i].w);
       }
       out.add_strand(follower.data(), n);

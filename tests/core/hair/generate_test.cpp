@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/hair/densify.h"
 #include "core/hair/generate.h"
+#include "core/math/random.h"
 
 namespace hb {
 namespace {
@@ -225,6 +226,35 @@ TEST(Densify, FollowersSitInTheRootDiscAndSpreadTowardsTheTip) {
       EXPECT_LE(length(tip_offset - root_offset * o.tip_spread), 0.05f * o.root_radius)
           << "guide " << g << " follower " << j;
     }
+  }
+}
+
+TEST(Densify, DrawsTheJitterInOneOrderWhateverTheCompiler) {
+  // A follower point's jitter is three draws of the guide's stream, z first
+  // (the order the published models were made in). Drawn as a call's
+  // arguments, their order would be the compiler's: clang's differs from
+  // GCC's, and the sanitized suite is built with clang.
+  HairModel guides;
+  const Vec4f strand[3] = {{0, 0, 0, 0.1f}, {0, 1, 0, 0.1f}, {0, 2, 0, 0.1f}};
+  guides.add_strand(strand, 3);
+  DensifyOptions o;
+  o.per_guide = 1;
+  o.root_radius = 1.0f;
+  o.tip_spread = 1.0f;
+  o.seed = 5;
+  const HairModel d = densify(guides, o);
+  ASSERT_EQ(d.strand_count(), 2u);
+  Rng rng(o.seed, 0);
+  for (int k = 0; k < 2; ++k) (void)rng.uniform();  // the root's offset: radius, then angle
+  const float jitter = 0.02f * o.root_radius;
+  const Vec4f* q = d.points.data() + d.strand_begin[1];
+  const Vec3f offset = q[0].xyz() - strand[0].xyz();
+  for (int i = 1; i < 3; ++i) {
+    const float dz = rng.uniform(-1, 1), dy = rng.uniform(-1, 1), dx = rng.uniform(-1, 1);
+    const Vec3f got = (q[i].xyz() - strand[i].xyz() - offset) * (1.0f / jitter);
+    EXPECT_NEAR(got.x, dx, 1e-4f) << "point " << i;
+    EXPECT_NEAR(got.y, dy, 1e-4f) << "point " << i;
+    EXPECT_NEAR(got.z, dz, 1e-4f) << "point " << i;
   }
 }
 
