@@ -49,7 +49,8 @@ def demangle(symbol):
     return name.replace("hb::", "")
 # The loop's pieces (core/bvh/traverse/): split by what they call, so that a node visit's
 # cost shows as its node test and a leaf's as its boxes and curve tests.
-LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_obb", "detail::LeafTest::operator")
+LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_quant_obb", "detail::visit_obb",
+                "detail::found_quant_children", "detail::LeafTest::operator")
 def in_loop(f):
     return bool(f) and ("traverse_as" in f or demangle(f) in LOOP_HELPERS)
 callee_of = {}

@@ -25,12 +25,30 @@ template <bool Simd, QuantFrames Quant, LeafLayout Leaf, int W>
   }
 }
 
+/// The children of a quantized node (the paper's, framed or in a quantized
+/// OBB node) that the ray `r` enters, with their decoded `boxes`, into `f`. A
+/// boxed leaf gets the ray in its box; a child of the paper's node its decoded
+/// box, the frame it decodes in if it is quantized (framed nodes need none).
+template <QuantFrames Quant, LeafLayout Leaf, int W>
+[[gnu::always_inline]] inline void found_quant_children(const QuantNode<W>& q, const ChildHits<W>& h,
+                                                        const DecodedBoxes<W>& boxes, const RayPrecomp& r,
+                                                        Found<W>& f) {
+  constexpr bool Boxes = Leaf != LeafLayout::refs;
+  for (int m = h.mask; m; m &= m - 1) {
+    int i = __builtin_ctz(m);
+    f.ref[f.n] = q.child[i];
+    f.entry[f.n] = h.entry[i];
+    if (Boxes && q.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, boxes, i));
+    else if constexpr (Quant != QuantFrames::own) f.frame[f.n] = as_frame(boxes.box(i));
+    ++f.n;
+  }
+}
+
 /// The paper's node decodes in its frame (the box its parent kept, `frame`),
 /// a framed one in its own; then the same codes and children either way.
 template <bool Simd, QuantFrames Quant, LeafLayout Leaf, int W>
 [[gnu::always_inline]] inline void visit_quant(const BvhOf<W>& bvh, NodeRef ref, const ChildFrame& frame,
                                                const RayPrecomp& r, float tfar, Found<W>& f) {
-  constexpr bool Boxes = Leaf != LeafLayout::refs;
   DecodedBoxes<W> boxes;
   ChildHits<W> h;
   const QuantNode<W>* q;
@@ -43,17 +61,7 @@ template <bool Simd, QuantFrames Quant, LeafLayout Leaf, int W>
     const Box3f own = as_box(frame);
     h = Simd ? intersect_children_simd(*q, own, r, tfar, boxes) : intersect_children_scalar(*q, own, r, tfar, boxes);
   }
-  for (int m = h.mask; m; m &= m - 1) {
-    int i = __builtin_ctz(m);
-    f.ref[f.n] = q->child[i];
-    f.entry[f.n] = h.entry[i];
-    // A boxed leaf gets the ray in its box; a child of the paper's node
-    // its decoded box, the frame it decodes in if it is quantized
-    // (framed nodes need none).
-    if (Boxes && q->child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(r, boxes, i));
-    else if constexpr (Quant != QuantFrames::own) f.frame[f.n] = as_frame(boxes.box(i));
-    ++f.n;
-  }
+  found_quant_children<Quant, Leaf>(*q, h, boxes, r, f);
 }
 
 /// A quantized OBB node: the ray rotated into its frame, then its children
@@ -62,18 +70,11 @@ template <bool Simd, QuantFrames Quant, LeafLayout Leaf, int W>
 template <bool Simd, LeafLayout Leaf, int W>
 [[gnu::always_inline]] inline void visit_quant_obb(const QuantOBBNode<W>& n, const RayPrecomp& r, float tfar,
                                                    Found<W>& f) {
-  constexpr bool Boxes = Leaf != LeafLayout::refs;
   const RayPrecomp local = rotated_ray(r, n);
   DecodedBoxes<W> boxes;
   ChildHits<W> h = Simd ? intersect_children_simd(n.q, local, tfar, boxes)
                         : intersect_children_scalar(n.q, local, tfar, boxes);
-  for (int m = h.mask; m; m &= m - 1) {
-    int i = __builtin_ctz(m);
-    f.ref[f.n] = n.q.q.child[i];
-    f.entry[f.n] = h.entry[i];
-    if (Boxes && n.q.q.child[i].type() == NodeType::leaf) f.frame[f.n] = as_frame(leaf_ray<Leaf>(local, boxes, i));
-    ++f.n;
-  }
+  found_quant_children<QuantFrames::own, Leaf>(n.q.q, h, boxes, local, f);
 }
 
 /// The children of an OBB node of N slots that the ray enters, into `f`
