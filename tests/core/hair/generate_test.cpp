@@ -237,11 +237,7 @@ TEST(Densify, DrawsTheJitterInOneOrderWhateverTheCompiler) {
   HairModel guides;
   const Vec4f strand[3] = {{0, 0, 0, 0.1f}, {0, 1, 0, 0.1f}, {0, 2, 0, 0.1f}};
   guides.add_strand(strand, 3);
-  DensifyOptions o;
-  o.per_guide = 1;
-  o.root_radius = 1.0f;
-  o.tip_spread = 1.0f;
-  o.seed = 5;
+  const DensifyOptions o{.per_guide = 1, .root_radius = 1.0f, .tip_spread = 1.0f, .seed = 5};
   const HairModel d = densify(guides, o);
   ASSERT_EQ(d.strand_count(), 2u);
   Rng rng(o.seed, 0);
