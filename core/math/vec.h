@@ -93,9 +93,10 @@ struct Frame {
   constexpr Vec3f to_local(Vec3f p) const { return {dot(vx, p), dot(vy, p), dot(vz, p)}; }
   constexpr Vec3f to_world(Vec3f p) const { return vx * p.x + vy * p.y + vz * p.z; }
   /// A frame whose z axis is `dir` (normalised here); x and y are any completion.
-  static Frame from_z(Vec3f dir) {
+  static Frame from_z(Vec3f dir) { return from_z(dir, length(dir)); }
+  /// The same, given len = length(dir) (a ray's setup needs it too).
+  static Frame from_z(Vec3f dir, float len) {
     Frame f;
-    float len = length(dir);
     f.vz = (len > 0.0f && std::isfinite(len)) ? dir / len : Vec3f{0, 0, 1};
     // Duff et al. 2017, "Building an orthonormal basis, revisited".
     float sign = std::copysign(1.0f, f.vz.z);
