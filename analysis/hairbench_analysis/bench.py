@@ -26,7 +26,8 @@
 All ratios are between rows of one run, MRPS are medians over repetitions. Where the run timed
 embree beside every variant (config key paired_with: embree), the ratios of 1, 2 and 6 are the
 medians of the pass-by-pass ratios to embree's pass beside each, and the best configuration is
-chosen by them. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose
+chosen by them; each such ratio is printed with its 95 % interval over the passes
+(results.median_interval), so that a verdict within the passes' spread of its target reads as one. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose
 and embree's, with their counters per ray (per_ray).
 """
 from __future__ import annotations
@@ -92,6 +93,17 @@ def _over_embree(row: pd.Series, e: pd.Series) -> tuple[float, str]:
     return row["mrps"] / e["mrps"], f"embree {e['mrps']:.2f} MRPS"
 
 
+def _spread(row: pd.Series, target: float) -> str:
+    """Where the row's passes were paired with embree's: the 95 % interval of their ratios'
+    median (results.median_interval), and whether the target lies in it, so that a verdict the
+    passes' spread could turn reads as such."""
+    lo, hi = row.get("paired_ratio_lo"), row.get("paired_ratio_hi")
+    if row.get("paired_variant") != EMBREE or pd.isna(lo) or pd.isna(hi):
+        return ""
+    within = "; the target lies in it" if lo < target <= hi else ""
+    return f" [passes {lo:.2f}–{hi:.2f}{within}]"
+
+
 def _best_over_embree(rows: pd.DataFrame, e: pd.Series) -> tuple[pd.Series, float, str]:
     ratios = [_over_embree(r, e) for _, r in rows.iterrows()]
     i = max(range(len(ratios)), key=lambda k: ratios[k][0])
@@ -151,7 +163,8 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
             out.append((r >= QUANT_OVER_EMBREE,
                         f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS "
                         f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
-                        f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
+                        f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)}{_spread(q, QUANT_OVER_EMBREE)} "
+                        f"(target {QUANT_OVER_EMBREE}x)"))
     return out
 
 
@@ -166,7 +179,8 @@ def woop_target(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | No
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
             out.append((r >= WOOP_OVER_EMBREE, f"{m} {kind}: {_name(w)} {w['mrps']:.2f} MRPS vs {against}: "
-                                              f"{_times(r, WOOP_OVER_EMBREE)} (target {WOOP_OVER_EMBREE}x)"))
+                                              f"{_times(r, WOOP_OVER_EMBREE)}{_spread(w, WOOP_OVER_EMBREE)} "
+                                              f"(target {WOOP_OVER_EMBREE}x)"))
     return out
 
 
@@ -209,6 +223,7 @@ def target2(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
         row, per_kind = best
         share = row["mem_total"] / e[RAY_KINDS[0]]["mem_total"]
         kinds = ", ".join(f"{kind} {r['mrps']:.2f} MRPS vs {how}: {_times(x, SPEED_AT_LESS_MEMORY)}"
+                          f"{_spread(r, SPEED_AT_LESS_MEMORY)}"
                           for kind, (r, x, how) in per_kind.items())
         ok = all(x >= SPEED_AT_LESS_MEMORY for _, x, _ in per_kind.values())
         out.append((ok, f"{m}: {_name(row)}{_theta(row)} {row['mem_total'] / 1e6:.2f} MB = {share:.2f}x embree's "
@@ -484,6 +499,12 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     where = f"{res.dir} ({len(rounds)} rounds: {', '.join(rounds)}; each row's median over all their " \
             f"repetitions; ratios as each target says)" if isinstance(rounds, list) else str(res.dir)
     lines = [f"# Performance targets (issue #27) on {where}", ""]
+    if "paired_ratio_lo" in runs_t.columns and runs_t["paired_ratio_lo"].notna().any():
+        lines += ["Beside a ratio to embree timed pass by pass, in brackets: the interval that holds the median "
+                  "of such ratios with 95 % probability if the passes were independent (order statistics of "
+                  "the passes' ratios; their range below 6 passes). Passes of one round share its hour, so "
+                  "it understates the spread between rounds; where the target lies in it, another run could "
+                  "turn the verdict.", ""]
     cpus = res.meta.get("round_cpus") or [cpu_name(res.meta.get("cpu"))]
     if len(set(cpus)) > 1:
         lines += [f"**The rounds ran on different CPUs** ({'; '.join(c or '?' for c in cpus)}): their "

@@ -7,6 +7,7 @@ row per build, one row per θ of a sweep.
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -161,15 +162,40 @@ def load_rounds(results_dirs: list[str | Path]) -> Results:
     return Results(parent, reps, runs, meta)
 
 
+def median_interval(values, level: float = 0.95) -> tuple[float, float]:
+    """An interval that holds the median of the distribution `values` were drawn from with
+    probability `level`, if they are independent draws, whatever that distribution: the order
+    statistics x(k) and x(n + 1 - k) of the n values, k the largest with P(Binomial(n, 1/2) < k)
+    <= (1 - level) / 2. Below 6 values no k reaches 95 %, and it is their range; (nan, nan) for none."""
+    x = sorted(v for v in values if pd.notna(v))
+    n = len(x)
+    if n == 0:
+        return float("nan"), float("nan")
+    k, below = 0, 0.0  # below: P(Binomial(n, 1/2) < k + 1)
+    while k < n // 2:
+        below += math.comb(n, k) / 2 ** n
+        if below > (1 - level) / 2:
+            break
+        k += 1
+    k = max(k, 1)
+    return x[k - 1], x[n - k]
+
+
 def _median_over_reps(reps: pd.DataFrame) -> pd.DataFrame:
     """Medians per run; with paired passes (paired_with), also `paired_ratio`, the median of the
-    pass-by-pass ratios mrps / paired_mrps, which a drift of the machine between runs leaves alone."""
+    pass-by-pass ratios mrps / paired_mrps, which a drift of the machine between runs leaves alone,
+    and `paired_ratio_lo` and `paired_ratio_hi`, its 95 % interval (median_interval) over the passes."""
     if "paired_mrps" in reps.columns:
         reps = reps.assign(paired_ratio=reps["mrps"] / reps["paired_mrps"])
     values = [c for c in reps.columns if c not in RUN_KEYS and c != "rep"]
     agg = {c: "median" if pd.api.types.is_numeric_dtype(reps[c]) else "first" for c in values}
-    runs = reps.groupby(RUN_KEYS, dropna=False, sort=False).agg(agg)
-    runs["reps"] = reps.groupby(RUN_KEYS, dropna=False, sort=False).size()
+    groups = reps.groupby(RUN_KEYS, dropna=False, sort=False)
+    runs = groups.agg(agg)
+    runs["reps"] = groups.size()
+    if "paired_ratio" in reps.columns:
+        bounds = groups["paired_ratio"].agg(median_interval)
+        runs["paired_ratio_lo"] = [b[0] for b in bounds]
+        runs["paired_ratio_hi"] = [b[1] for b in bounds]
     return runs.reset_index()
 
 

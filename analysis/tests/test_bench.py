@@ -105,7 +105,8 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     assert abs(reps["mrps"].median() / reps["paired_mrps"].median() - 0.85) > 0.01
     rows.to_csv(run / "results.csv", index=False)
     text = bench.report(load(run))
-    assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text and ": 0.85x (target 0.8x)" in text, text
+    assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text, text
+    assert ": 0.85x [passes 0.75–0.85; the target lies in it] (target 0.8x)" in text, text
     assert "## PASS: 6." in text
     assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
 
@@ -118,6 +119,43 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     # Results from before the paired columns load and give the same.
     rows.drop(columns=["paired_variant", "paired_mrps"]).to_csv(run / "results.csv", index=False)
     assert "curly-t coherent: woop-b 8.25 MRPS vs embree 12.00 MRPS: 0.69x" in bench.report(load(run))
+
+
+def test_the_median_interval_is_the_order_statistics_that_hold_it_at_95_percent():
+    from hairbench_analysis.results import median_interval
+    # P(Binomial(10, 1/2) <= 1) = 11/1024 <= 2.5 % < P(<= 2): the 2nd and 9th of ten.
+    assert median_interval([5, 1, 9, 3, 7, 2, 10, 4, 8, 6]) == (2, 9)
+    # Of twenty, the 6th and 15th (P(<= 5) = 2.07 %, P(<= 6) = 5.77 %).
+    assert median_interval(range(20, 0, -1)) == (6, 15)
+    # Below six no pair reaches 95 %: the range. Missing values are dropped.
+    assert median_interval([3.0, float("nan"), 1.0, 2.0]) == (1.0, 3.0)
+    lo, hi = median_interval([])
+    assert lo != lo and hi != hi
+
+
+def test_a_paired_ratio_shows_its_passes_interval_and_whether_the_target_lies_in_it(tmp_path):
+    # woop-b's passes against embree's beside them: 0.78x, 0.85x and 0.86x on curly-t's coherent
+    # rays, and 0.85x in every pass elsewhere. Woop's target is 0.8x: the first case passes on its
+    # median (0.85x), within its passes' spread of the target; the others clear it.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    woop = rows["variant"] == "woop-b"
+    case = woop & (rows["model"] == "curly-t") & (rows["ray_kind"] == "coherent")
+    ratio = pd.Series(0.85, index=rows.index)
+    ratio[case] = rows.loc[case, "rep"].map({0: 0.78, 1: 0.85, 2: 0.86})
+    rows["paired_variant"] = ""
+    rows.loc[woop, "paired_variant"] = "embree"
+    rows.loc[woop, "paired_mrps"] = rows.loc[woop, "mrps"] / ratio[woop]
+    rows.to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    assert ": 0.85x [passes 0.78–0.86; the target lies in it] (target 0.8x)" in text, text
+    assert ": 0.85x [passes 0.85–0.85] (target 0.8x)" in text, text
+    assert "95 % probability" in text  # the interval explained once, above the targets
+    # Without paired passes there is no interval, and no word of one.
+    rows.drop(columns=["paired_variant", "paired_mrps"]).to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    assert "[passes" not in text and "95 % probability" not in text
 
 
 def test_a_ratio_just_below_its_target_shows_a_third_decimal():
