@@ -27,8 +27,9 @@ All ratios are between rows of one run, MRPS are medians over repetitions. Where
 embree beside every variant (config key paired_with: embree), the ratios of 1, 2 and 6 are the
 medians of the pass-by-pass ratios to embree's pass beside each, and the best configuration is
 chosen by them; each such ratio is printed with its 95 % interval over the passes
-(results.median_interval), so that a verdict within the passes' spread of its target reads as one. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose
-and embree's, with their counters per ray (per_ray).
+(results.median_interval), so that a verdict within the passes' spread of its target reads as
+one. Writes bench.md, which ends with what limits targets 1 and 2: the rows they chose and
+embree's, with their counters per ray (per_ray).
 """
 from __future__ import annotations
 
