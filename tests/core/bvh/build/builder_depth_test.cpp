@@ -48,8 +48,14 @@ void check_halving_depth() {
   }
   std::vector<Hit> truth(rays.size()), got(rays.size());
   brute_force_trace(curves, rays, truth, 3);
+  // The default layout's kernel only: the generic traverse() would compile
+  // every layout's, for minutes under the sanitizers.
+  const TraversalLayout layout = traversal_layout(bvh);
+  ASSERT_EQ(layout.quant, QuantFrames::none);
+  ASSERT_EQ(layout.leaf, LeafLayout::refs);
   TraversalCounters counters;
-  for (size_t i = 0; i < rays.size(); ++i) traverse<false>(bvh, RayPrecomp(rays[i]), got[i], counters);
+  for (size_t i = 0; i < rays.size(); ++i)
+    traverse_as<W, false, true, QuantFrames::none, LeafLayout::refs>(bvh, RayPrecomp(rays[i]), got[i], counters);
   EXPECT_TRUE(test::same_hits(rays, truth, got, 0.0f)) << W << "-wide";
 }
 
