@@ -38,6 +38,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from .scaling import pass_ratios
 from .results import (EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, cpu_name,
                       fit_budget)
 
@@ -385,13 +386,6 @@ def build_target(runs: pd.DataFrame, models: list[str], reps: pd.DataFrame | Non
     return out
 
 
-def _scaling(rows: pd.DataFrame, most: int, keys: list[str]) -> pd.DataFrame:
-    """Per row of keys, MRPS at `most` threads over MRPS at 1 thread, as "ratio"."""
-    one = rows[rows["threads"] == 1].set_index(keys)["mrps"]
-    many = rows[rows["threads"] == most].set_index(keys)["mrps"]
-    return (many / one).dropna().reset_index(name="ratio")
-
-
 def scaling_target(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list[tuple[bool | None, str]]:
     """Given the repetitions (`reps`, as report() does), each row's ratio is the median of the
     pass-by-pass ratios: the sweep times repetition i at every thread count one after the other,
@@ -408,11 +402,11 @@ def scaling_target(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list
     by_pass = None
     if reps is not None and "rep" in reps.columns:
         rounds = ["round"] if "round" in reps.columns and reps["round"].nunique() > 1 else []
-        by_pass = _scaling(reps, most, keys + rounds + ["rep"])
+        by_pass = pass_ratios(reps, most, keys + rounds + ["rep"])
         ratio = by_pass.groupby(keys, dropna=False, sort=False)["ratio"].median().reset_index()
         how = "pass by pass"
     else:
-        ratio = _scaling(runs, most, keys)
+        ratio = pass_ratios(runs, most, keys)
         how = "rows' medians"
     out = []
     for v, g in ratio.groupby("variant", sort=False):

@@ -1,11 +1,11 @@
-"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench,paper,ablations} RESULTS_DIR [--out ...]"""
+"""python -m hairbench_analysis {all,fig4,fig5,fig6,table1,build-time,claims,bench,scaling,paper,ablations} RESULTS_DIR [--out ...]"""
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
 
-from . import ablations, bench, build_time, claims, fig1, fig4, fig5, fig6, paper, table1
+from . import ablations, bench, build_time, claims, fig1, fig4, fig5, fig6, paper, scaling, table1
 from .results import FIGURES_DIR, QUANT_BT, Missing, ResultsError, load_rounds, skipped
 
 COMMANDS = {
@@ -18,6 +18,9 @@ COMMANDS = {
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
     "bench": "issue #27's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
+    "scaling": "thread scaling per case and per round: each round's median of the pass-by-pass ratios "
+               "of the most threads over 1, their range, and every pass drawn (scaling.md, scaling.pdf/png; "
+               "not in all)",
     "paper": "the paper's quantitative statements against one or more runs, one Markdown report with "
              "the figures (--out FILE.md; not in all); with --ablations, which switch explains each that "
              "does not hold",
@@ -39,7 +42,7 @@ def parser() -> argparse.ArgumentParser:
         if name == "paper":
             s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR", nargs="+",
                            help="one or more sweeps' results, each judged on its own")
-        elif name == "bench":
+        elif name in ("bench", "scaling"):
             s.add_argument("results_dir", type=Path, metavar="RESULTS_DIR", nargs="+",
                            help="a sweep's results, or several rounds of one config (scripts/bench): "
                                 "each row's medians are then over the repetitions of all rounds")
@@ -98,6 +101,7 @@ def steps(args, res, out: Path, table_csv: Path) -> dict:
         "build-time": lambda: build_time.run(res, out),
         "claims": lambda: claims.run(res, out, args.threads),
         "bench": lambda: bench.run(res, out, args.cache),
+        "scaling": lambda: scaling.run(res, out, bench.SCALING),
         "ablations": lambda: ablations.run(res.dir, args.out, args.threads),
     }
 
@@ -126,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
         table_csv = out / "table1.csv"
     todo = steps(args, res, out, table_csv)
     if args.command == "all":
-        todo = {"fig1": lambda: fig1.run(res, out)} | {k: v for k, v in todo.items() if k not in ("bench", "ablations")}
+        todo = {"fig1": lambda: fig1.run(res, out)} | {k: v for k, v in todo.items() if k not in ("bench", "scaling", "ablations")}
     else:
         todo = {args.command: todo[args.command]}
     status = 0

@@ -223,7 +223,7 @@ TEST(SweepConfig, ShippedConfigsParse) {
     EXPECT_NO_THROW(read_sweep_config(path)) << path;
   }
   // Those of the real grooms, whose files (../shared/data) a checkout may lack: their keys only.
-  for (const char* name : {"paper-real.json", "ablations.json", "bench-options.json"}) {
+  for (const char* name : {"paper-real.json", "ablations.json", "bench-options.json", "thread-scaling.json"}) {
     std::string path = std::string(HB_SOURCE_DIR) + "/configs/" + name;
     std::ifstream in(path);
     ASSERT_TRUE(in) << path;
