@@ -38,7 +38,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .scaling import pass_ratios
+from .scaling import CASE, most_threads, pass_ratios
 from .results import (EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, cpu_name,
                       fit_budget)
 
@@ -394,11 +394,11 @@ def scaling_target(runs: pd.DataFrame, reps: pd.DataFrame | None = None) -> list
     case also lists its rounds' own medians: a slow spell of one core, which slows the 2-thread
     passes only, shows as one round below the others. Called without them, the ratio of the rows'
     medians."""
-    threads = sorted(int(t) for t in runs["threads"].unique())
-    if len(threads) < 2 or threads[0] != 1:
-        return [(None, f"needs rows at 1 thread and more; the run has {threads}")]
-    most = threads[-1]
-    keys = ["model", "variant", "theta", "fit_memory_of", "ray_kind"]
+    try:
+        most = most_threads(runs)
+    except Missing as err:
+        return [(None, str(err))]
+    keys = list(CASE)
     by_pass = None
     if reps is not None and "rep" in reps.columns:
         rounds = ["round"] if "round" in reps.columns and reps["round"].nunique() > 1 else []

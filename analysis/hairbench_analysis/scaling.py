@@ -26,18 +26,18 @@ def pass_ratios(rows: pd.DataFrame, most: int, keys: list[str]) -> pd.DataFrame:
     return (many / one).dropna().reset_index(name="ratio")
 
 
-def most_threads(res: Results) -> int:
-    """The most threads of the run, which must also have 1-thread rows."""
-    threads = sorted(int(t) for t in res.reps["threads"].unique())
+def most_threads(rows: pd.DataFrame) -> int:
+    """The most threads of the rows, which must also hold 1-thread rows."""
+    threads = sorted(int(t) for t in rows["threads"].unique())
     if len(threads) < 2 or threads[0] != 1:
-        raise Missing(f"thread scaling needs rows at 1 thread and more; the run has {threads}")
+        raise Missing(f"needs rows at 1 thread and more; the run has {threads}")
     return threads[-1]
 
 
 def by_pass(res: Results) -> pd.DataFrame:
     """Every pass's ratio with its case and round (1 for a single run)."""
     reps = res.reps if "round" in res.reps.columns else res.reps.assign(round=1)
-    out = pass_ratios(reps, most_threads(res), CASE + ["round", "rep"])
+    out = pass_ratios(reps, most_threads(res.reps), CASE + ["round", "rep"])
     out["theta"] = out["theta"].astype(float)
     return out
 
@@ -50,7 +50,7 @@ def _case_name(case: tuple) -> str:
 
 def table(res: Results) -> list[str]:
     ratios = by_pass(res)
-    most = most_threads(res)
+    most = most_threads(res.reps)
     rounds = sorted(ratios["round"].unique())
     cpus = res.meta.get("round_cpus") or [cpu_name(res.meta.get("cpu"))]
     lines = [f"# Thread scaling: {most} threads over 1, pass by pass", "",
@@ -77,7 +77,7 @@ def draw(res: Results, target: float | None = None):
     fig, ax = style.plt.subplots(figsize=(style.SINGLE[0], 0.35 * len(groups) + 1.2))
     # A pass far out of line (a 1-thread pass in a slow spell) would squeeze the rest: the axis
     # ends at 1.25x linear, and such passes are drawn at its edge as triangles.
-    most = most_threads(res)
+    most = most_threads(res.reps)
     hi = 1.25 * most
     for k, r in enumerate(rounds):
         offset = (k - (len(rounds) - 1) / 2) * 0.15

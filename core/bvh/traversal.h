@@ -57,7 +57,11 @@ struct TraversalContext {
 /// others skip all work for them. It descends into the nearest child directly
 /// and pushes the others far to near. A stack entry is 16 bytes; frames go to
 /// a parallel array. Cull false drops the leaves' hull cull (an ablation:
-/// the paper's leaf test); the hits are the same.
+/// the paper's leaf test); the hits are the same. `hit` comes in as the best
+/// so far (usually none). Hits name the model's curve (Bvh::model_curve),
+/// which also breaks ties as brute force does. Simd selects the SIMD node
+/// tests and the AVX piece test, which give the scalar reference's hits bit
+/// for bit (tests/variants checks it).
 template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
 void traverse_as(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, const RayPrecomp& r, Hit& hit,
                  TraversalCounters& counters) {
@@ -154,19 +158,6 @@ decltype(auto) with_layout(TraversalLayout l, F&& f) {
     case QuantFrames::own: return by_leaf.template operator()<QuantFrames::own>();
     default: return by_leaf.template operator()<QuantFrames::none>();
   }
-}
-
-/// Closest hit of one ray, the layout looked up for this call (tests and
-/// one-off traces; a variant fixes it when it is built). `hit` comes in as
-/// the best so far (usually none). Hits name the model's curve
-/// (Bvh::model_curve), which also breaks ties as brute force does. Simd
-/// selects the SIMD node tests and the AVX piece test, which give the scalar
-/// reference's hits bit for bit (tests/variants checks it).
-template <bool Count, bool Simd = true, int W>
-void traverse(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {
-  with_layout(traversal_layout(bvh), [&]<QuantFrames Q, LeafLayout L>() {
-    traverse_as<W, Count, Simd, Q, L>(bvh, r, hit, counters);
-  });
 }
 
 }  // namespace hb

@@ -48,8 +48,8 @@ void check_halving_depth() {
   }
   std::vector<Hit> truth(rays.size()), got(rays.size());
   brute_force_trace(curves, rays, truth, 3);
-  // The default layout's kernel only: the generic traverse() would compile
-  // every layout's, for minutes under the sanitizers.
+  // The default layout's kernel only: a dispatch on the layout (with_layout)
+  // would compile every layout's, for minutes under the sanitizers.
   const TraversalLayout layout = traversal_layout(bvh);
   ASSERT_EQ(layout.quant, QuantFrames::none);
   ASSERT_EQ(layout.leaf, LeafLayout::refs);
