@@ -38,6 +38,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from . import style
 from .scaling import CASE, most_threads, pass_ratios
 from .results import (EMBREE, QUANT_B, QUANT_BT, RAY_KINDS, WOOP_B, Missing, Results, at_threads, builds, cpu_name,
                       fit_budget)
@@ -506,6 +507,8 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
                   "repetitions are pooled, so a ratio here mixes hosts.", ""]
     else:
         lines += [f"CPU: {cpus[0] or 'not recorded'}.", ""]
+    lines += ["`bench.png` beside this file draws every row of ours per model at its memory and speed against "
+              "embree's, the regions targets 1 and 2 ask for shaded.", ""]
     for title, checks in sections:
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
@@ -528,6 +531,86 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     return "\n".join(lines)
 
 
+def points(runs_t: pd.DataFrame, model: str) -> pd.DataFrame:
+    """Every row of ours on `model` as a point of bench.png: its memory over embree's (mem_share),
+    its MRPS over embree's as targets 1, 2 and 6 take it (ratio; with the passes' 95 % interval,
+    lo and hi, where embree was timed beside it), by variant label, base variant, θ and ray kind.
+    Empty without embree's rows on the model."""
+    cols = ["variant", "base_variant", "theta", "ray_kind", "mem_share", "ratio", "lo", "hi"]
+    out = []
+    for kind in RAY_KINDS:
+        try:
+            e = _mrps(runs_t, model, EMBREE, kind).iloc[0]
+        except Missing:
+            continue
+        ours = runs_t[(runs_t["model"] == model) & (runs_t["ray_kind"] == kind) & (runs_t["base_variant"] != EMBREE)]
+        for _, row in ours.iterrows():
+            r, _ = _over_embree(row, e)
+            paired = row.get("paired_variant") == EMBREE
+            lo = row.get("paired_ratio_lo") if paired else None
+            hi = row.get("paired_ratio_hi") if paired else None
+            out.append([row["variant"], row["base_variant"], row["theta"], kind, row["mem_total"] / e["mem_total"],
+                        r, lo, hi])
+    return pd.DataFrame(out, columns=cols)
+
+
+# One colour per configuration label in bench.png, in the order the run lists them.
+LABEL_COLORS = ("#238b45", "#d94801", "#2171b5", "#6a51a3", "#a1d99b", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
+
+
+def draw(res: Results):
+    """bench.png: per model, each row of ours (one colour per configuration) at its memory and
+    speed against embree's (1, 1), coherent rays filled, incoherent hollow, with the regions
+    targets 1 (Quant rows only) and 2 ask for shaded: which configuration reaches which target,
+    and how far the others lie from it, at a glance."""
+    runs_t, threads = at_threads(res.runs)
+    models = [m for m in res.models if not points(runs_t, m).empty]
+    if not models:
+        raise Missing("no model with embree's rows and ours to draw")
+    labels = list(dict.fromkeys(runs_t.loc[runs_t["base_variant"] != EMBREE, "variant"]))
+    colors = {lab: LABEL_COLORS[i % len(LABEL_COLORS)] for i, lab in enumerate(labels)}
+    cols = min(2, len(models))
+    rows = -(-len(models) // cols)
+    fig, axes = style.plt.subplots(rows, cols, figsize=(4.0 * cols + 2.6, 3.1 * rows), squeeze=False)
+    for ax in axes.flat[len(models):]:
+        ax.set_visible(False)
+    legend = {}
+    for ax, m in zip(axes.flat, models):
+        p = points(runs_t, m)
+        top = max(QUANT_OVER_EMBREE + 0.15, float(p[["ratio", "hi"]].max().max()) + 0.05)
+        bottom = min(0.75, float(p[["ratio", "lo"]].min().min()) - 0.05)
+        right = max(1.1, float(p["mem_share"].max()) + 0.05)
+        legend.setdefault("target1", ax.fill_between(
+            [0, 1], QUANT_OVER_EMBREE, top, color="#238b45", alpha=0.12, linewidth=0,
+            label=f"target 1: Quant ≥ {QUANT_OVER_EMBREE}x in ≤ embree's memory"))
+        legend.setdefault("target2", ax.fill_between(
+            [0, MEMORY_SHARE], SPEED_AT_LESS_MEMORY, top, color="#2171b5", alpha=0.12, linewidth=0,
+            label=f"target 2: ≥ {SPEED_AT_LESS_MEMORY}x on both kinds in ≤ {MEMORY_SHARE}x its memory"))
+        ax.axhline(1.0, color="0.5", linewidth=0.8)
+        ax.axvline(1.0, color="0.5", linewidth=0.8)
+        for (lab, kind), g in p.groupby(["variant", "ray_kind"], sort=False):
+            err = None
+            if g["lo"].notna().any():  # the passes' interval, where embree was timed beside the row
+                err = [(g["ratio"] - g["lo"].fillna(g["ratio"])).to_numpy(dtype=float),
+                       (g["hi"].fillna(g["ratio"]) - g["ratio"]).to_numpy(dtype=float)]
+            h = ax.errorbar(g["mem_share"], g["ratio"], yerr=err, fmt="o", ms=4.5, color=colors[lab],
+                            elinewidth=0.7, mfc="none" if kind != RAY_KINDS[0] else colors[lab], label=lab)
+            if kind == RAY_KINDS[0]:
+                legend.setdefault(lab, h)
+        legend.setdefault("embree", ax.scatter([1.0], [1.0], marker="*", s=70, color=style.color(EMBREE), zorder=3,
+                                               label="embree"))
+        ax.set_xlim(0, right)
+        ax.set_ylim(bottom, top)
+        ax.set_title(m)
+        ax.set_xlabel("memory / embree's")
+        ax.set_ylabel(f"MRPS / embree's ({threads} threads)")
+    for kind, face in zip(RAY_KINDS, ("0.4", "none")):
+        legend[kind] = style.plt.Line2D([], [], marker="o", linestyle="none", color="0.4", mfc=face,
+                                        label=f"{kind} rays")
+    fig.legend(list(legend.values()), [h.get_label() for h in legend.values()], loc="outside right upper")
+    return fig
+
+
 def load_cache(path: Path | None) -> pd.DataFrame | None:
     """cache.csv as scripts/bench writes it, or None where there is none."""
     if path is None or not path.exists():
@@ -541,4 +624,4 @@ def run(res: Results, out: Path, cache: Path | None = None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     path = out / "bench.md"
     path.write_text(text)
-    return [path]
+    return [path] + style.save(draw(res), out, "bench")

@@ -17,7 +17,7 @@ COMMANDS = {
     "table1": "equal memory / equal performance (table1.csv, .md, .tex), the paper's Table 1",
     "build-time": "build time over primitives with a linear fit per variant (build_time.pdf/png/csv)",
     "claims": "the paper's claims, PASS / FAIL / CANNOT JUDGE (claims.md)",
-    "bench": "issue #27's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; not in all)",
+    "bench": "issue #27's performance targets on a configs/bench.json run, PASS / FAIL (bench.md; bench.png: each row against embree; not in all)",
     "scaling": "thread scaling per case and per round: each round's median of the pass-by-pass ratios "
                "of the most threads over 1, their range, and every pass drawn (scaling.md, scaling.pdf/png; "
                "not in all)",
@@ -59,7 +59,7 @@ def parser() -> argparse.ArgumentParser:
         elif name == "ablations":
             s.add_argument("--out", type=Path, metavar="FILE.md", help="default RESULTS_DIR/ablations.md")
         elif name == "bench":
-            s.add_argument("--out", type=Path, metavar="DIR", help="where bench.md goes (default RESULTS_DIR/figures)")
+            s.add_argument("--out", type=Path, metavar="DIR", help="where bench.md and bench.png go (default RESULTS_DIR/figures)")
             s.add_argument("--cache", type=Path, metavar="FILE.csv",
                            help="callgrind's figures per ray (scripts/bench writes them; default DIR/cache.csv "
                                 "where it exists)")

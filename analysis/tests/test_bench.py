@@ -107,6 +107,11 @@ def test_paired_passes_give_the_pass_by_pass_ratio(tmp_path):
     text = bench.report(load(run))
     assert "curly-t coherent: woop-b" in text and "vs embree beside it" in text, text
     assert ": 0.85x [passes 0.75–0.85; the target lies in it] (target 0.8x)" in text, text
+    # bench.png draws the same ratio, its passes' interval as the error bar.
+    from hairbench_analysis.results import at_threads
+    p = bench.points(at_threads(load(run).runs)[0], "curly-t")
+    w = p[(p["variant"] == "woop-b") & (p["ray_kind"] == "coherent")].iloc[0]
+    assert (w["ratio"], w["lo"], w["hi"]) == pytest.approx((0.85, 0.75, 0.85))
     assert "## PASS: 6." in text
     assert "quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS" in text  # quant-bt was not paired
 
@@ -438,3 +443,24 @@ def test_the_summary_names_the_cpu_and_flags_rounds_on_different_ones(tmp_path):
     both = bench.report(load_rounds(dirs))
     assert ("**The rounds ran on different CPUs** (AMD EPYC (family 25, model 1, stepping 1); "
             "AMD EPYC (family 23, model 1, stepping 1))") in both
+
+
+def test_figure_points_are_each_rows_memory_and_speed_against_embree(tmp_path):
+    # curly-t coherent: embree 12 MRPS in 90 MB; quant-bt θ=0.06 15 MRPS in 78 MB, woop-b 9 MRPS.
+    from hairbench_analysis.results import at_threads
+    runs_t, _ = at_threads(load(synthetic.write(tmp_path / "run")).runs)
+    p = bench.points(runs_t, "curly-t")
+    assert "embree" not in set(p["base_variant"])
+    q = p[(p["variant"] == "quant-bt") & (p["theta"] == 0.06) & (p["ray_kind"] == "coherent")].iloc[0]
+    assert q["mem_share"] == pytest.approx(78 / 90) and q["ratio"] == pytest.approx(15 / 12)
+    w = p[(p["variant"] == "woop-b") & (p["ray_kind"] == "coherent")].iloc[0]
+    assert w["ratio"] == pytest.approx(0.75)
+    assert p["lo"].isna().all()  # nothing was timed beside embree
+    assert bench.points(runs_t, "no-such-model").empty
+
+
+def test_run_writes_the_summary_and_the_figure(tmp_path):
+    paths = bench.run(load(synthetic.write(tmp_path / "run")), tmp_path / "out")
+    assert [p.name for p in paths] == ["bench.md", "bench.pdf", "bench.png"]
+    assert all(p.stat().st_size > 0 for p in paths)
+    assert "`bench.png` beside this file" in paths[0].read_text()
