@@ -34,6 +34,7 @@ embree's, with their counters per ray (per_ray).
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -624,4 +625,9 @@ def run(res: Results, out: Path, cache: Path | None = None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     path = out / "bench.md"
     path.write_text(text)
-    return [path] + style.save(draw(res), out, "bench")
+    try:
+        fig = draw(res)
+    except Missing as err:  # bench.md says what cannot be judged; the figure has nothing to draw
+        print(f"no bench.png: {err}", file=sys.stderr)
+        return [path]
+    return [path] + style.save(fig, out, "bench")

@@ -464,3 +464,10 @@ def test_run_writes_the_summary_and_the_figure(tmp_path):
     assert [p.name for p in paths] == ["bench.md", "bench.pdf", "bench.png"]
     assert all(p.stat().st_size > 0 for p in paths)
     assert "`bench.png` beside this file" in paths[0].read_text()
+
+
+def test_a_run_without_embree_writes_the_summary_but_no_figure(tmp_path):
+    variants = tuple(v for v in synthetic.SPEC if v != "embree")
+    paths = bench.run(load(synthetic.write(tmp_path / "run", variants=variants)), tmp_path / "out")
+    assert [p.name for p in paths] == ["bench.md"]
+    assert "CANNOT JUDGE" in paths[0].read_text()
