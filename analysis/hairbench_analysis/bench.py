@@ -97,13 +97,22 @@ def _over_embree(row: pd.Series, e: pd.Series) -> tuple[float, str]:
     return row["mrps"] / e["mrps"], f"embree {e['mrps']:.2f} MRPS"
 
 
-def _spread(row: pd.Series, target: float) -> str:
+def _paired_interval(row: pd.Series) -> tuple[float, float] | None:
     """Where the row's passes were paired with embree's: the 95 % interval of their ratios'
-    median (results.median_interval), and whether the target lies in it, so that a verdict the
-    passes' spread could turn reads as such."""
+    median (results.median_interval); else None."""
     lo, hi = row.get("paired_ratio_lo"), row.get("paired_ratio_hi")
     if row.get("paired_variant") != EMBREE or pd.isna(lo) or pd.isna(hi):
+        return None
+    return lo, hi
+
+
+def _spread(row: pd.Series, target: float) -> str:
+    """The row's paired interval (_paired_interval), and whether the target lies in it, so that
+    a verdict the passes' spread could turn reads as such."""
+    interval = _paired_interval(row)
+    if interval is None:
         return ""
+    lo, hi = interval
     within = "; the target lies in it" if lo < target <= hi else ""
     return f" [passes {lo:.2f}–{hi:.2f}{within}]"
 
@@ -547,16 +556,10 @@ def points(runs_t: pd.DataFrame, model: str) -> pd.DataFrame:
         ours = runs_t[(runs_t["model"] == model) & (runs_t["ray_kind"] == kind) & (runs_t["base_variant"] != EMBREE)]
         for _, row in ours.iterrows():
             r, _ = _over_embree(row, e)
-            paired = row.get("paired_variant") == EMBREE
-            lo = row.get("paired_ratio_lo") if paired else None
-            hi = row.get("paired_ratio_hi") if paired else None
+            lo, hi = _paired_interval(row) or (None, None)
             out.append([row["variant"], row["base_variant"], row["theta"], kind, row["mem_total"] / e["mem_total"],
                         r, lo, hi])
     return pd.DataFrame(out, columns=cols)
-
-
-# One colour per configuration label in bench.png, in the order the run lists them.
-LABEL_COLORS = ("#238b45", "#d94801", "#2171b5", "#6a51a3", "#a1d99b", "#8c564b", "#e377c2", "#17becf", "#bcbd22")
 
 
 def draw(res: Results):
@@ -565,11 +568,12 @@ def draw(res: Results):
     targets 1 (Quant rows only) and 2 ask for shaded: which configuration reaches which target,
     and how far the others lie from it, at a glance."""
     runs_t, threads = at_threads(res.runs)
-    models = [m for m in res.models if not points(runs_t, m).empty]
+    pts = {m: points(runs_t, m) for m in res.models}
+    models = [m for m in res.models if not pts[m].empty]
     if not models:
         raise Missing("no model with embree's rows and ours to draw")
     labels = list(dict.fromkeys(runs_t.loc[runs_t["base_variant"] != EMBREE, "variant"]))
-    colors = {lab: LABEL_COLORS[i % len(LABEL_COLORS)] for i, lab in enumerate(labels)}
+    colors = {lab: style.CONFIG_COLORS[i % len(style.CONFIG_COLORS)] for i, lab in enumerate(labels)}
     cols = min(2, len(models))
     rows = -(-len(models) // cols)
     fig, axes = style.plt.subplots(rows, cols, figsize=(4.0 * cols + 2.6, 3.1 * rows), squeeze=False)
@@ -577,7 +581,7 @@ def draw(res: Results):
         ax.set_visible(False)
     legend = {}
     for ax, m in zip(axes.flat, models):
-        p = points(runs_t, m)
+        p = pts[m]
         top = max(QUANT_OVER_EMBREE + 0.15, float(p[["ratio", "hi"]].max().max()) + 0.05)
         bottom = min(0.75, float(p[["ratio", "lo"]].min().min()) - 0.05)
         right = max(1.1, float(p["mem_share"].max()) + 0.05)

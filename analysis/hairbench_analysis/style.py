@@ -38,6 +38,10 @@ VARIANT_COLORS = {
     "quant-anyobb-bt": "#8c8c00", "embree": "#000000", "embree-compact": "#737373",
 }
 OTHER_COLORS = ("#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f0000", "#393b79")
+# One colour per configuration (a variant's label) where several of one variant are drawn side
+# by side (bench.png), in the order the run lists them.
+CONFIG_COLORS = ("#238b45", "#d94801", "#2171b5", "#6a51a3", "#a1d99b", "#8c564b", "#e377c2", "#17becf",
+                 "#bcbd22")
 # Figure 4's colours: AABB blue, OBB yellow, quantized green, primitives red.
 CATEGORY_COLORS = {"AABB": "#4e79a7", "OBB": "#edc948", "quantized": "#59a14f",
                    "primitives": "#e15759", "leaves": "#e15759"}
