@@ -45,6 +45,10 @@ endif()
 add_compile_options(${HB_COMMON_FLAGS})
 
 file(GLOB_RECURSE HB_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+# The 16-lane leaf tests: AVX-512 in their own file whatever the build's ISA;
+# traversal calls them only on a CPU that has it (core/bvh/leaf_boxes16.h).
+set_property(SOURCE core/bvh/leaf_boxes16.cpp APPEND PROPERTY COMPILE_OPTIONS
+  -mavx512f -mavx512vl -mavx512bw -mavx512dq)
 add_library(hb_core STATIC ${HB_CORE_SOURCES})
 target_include_directories(hb_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(hb_core PUBLIC TBB::tbb Threads::Threads)

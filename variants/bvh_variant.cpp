@@ -15,7 +15,7 @@ void BvhVariant::build(std::shared_ptr<const std::vector<Curve>> curves, const V
     throw Error("--leaf-size " + std::to_string(params.leaf_size) + " is outside 1 … 16");
   report_ = {};
   opt_ = decode_options(find_variant(name_), params.options, comp_.layout.quantize, report_.extra);
-  report_.extra["kernel"] = opt_.simd && kSimdPieces ? "simd" : "scalar";
+  report_.extra["kernel"] = !(opt_.simd && kSimdPieces) ? "scalar" : opt_.tests16 ? "simd" : "avx2";
   LayoutConfig layout = comp_.layout;
   layout.leaf = opt_.leaf;
   layout.framed_quant = opt_.framed_quant;
@@ -80,11 +80,16 @@ const std::vector<BvhOptionRow>& option_table() {
   using json = nlohmann::json;
   static const std::vector<BvhOptionRow> rows = {
       {{"kernel", T::string, "simd",
-        "simd: SSE node tests and AVX piece tests (when built with AVX2); scalar: the reference kernels. "
-        "Both give the same hits bit for bit",
-        {"simd", "scalar"}},
+        "simd: SSE and AVX node tests and AVX piece tests (when built with AVX2), and the boxed leaves' tests "
+        "in 16 AVX-512 lanes where the CPU has them and leaves hold more than 8 segments (chosen at run time, "
+        "as Embree chooses its ISA); avx2: the same without AVX-512; scalar: the reference kernels. All give "
+        "the same hits bit for bit",
+        {"simd", "avx2", "scalar"}},
        false,
-       [](BvhOptions& o, const json& v) { o.simd = v == "simd"; }},
+       [](BvhOptions& o, const json& v) {
+         o.simd = v != "scalar";
+         o.tests16 = v == "simd";
+       }},
       {{"leaf", T::string, "refs",
         "refs: the paper's leaves, segment references only; boxes: our extension, every segment also gets an "
         "8-bit box in its leaf's frame (6 B), tested for all segments of a leaf at once before any curve is "

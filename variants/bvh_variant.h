@@ -24,7 +24,8 @@ struct Composition {
 /// What a composition's options choose (the table in bvh_variant.cpp maps
 /// each option onto one field).
 struct BvhOptions {
-  bool simd = true;                    ///< kernel: simd, or scalar (the reference)
+  bool simd = true;                    ///< kernel: simd or avx2, or scalar (the reference)
+  bool tests16 = true;                 ///< kernel simd: 16-lane leaf tests where the CPU has them
   LeafLayout leaf = LeafLayout::refs;  ///< leaf: refs, boxes, obbs or axis-obbs
   unsigned width = 4;                  ///< width: 4 or 8
   bool framed_quant = false;           ///< quant_frame: parent (false) or own
@@ -67,6 +68,7 @@ class BvhVariant final : public Variant {
   Bvh8 bvh8_;
   /// Chosen when it is built, so that no ray asks the width, kernel or layout.
   TraceFn trace_ = nullptr, trace_counted_ = nullptr;
+  bool leaf_tests16_ = false;  ///< boxed leaves take the 16-lane tests (leaf_boxes16.h)
   BuildReport report_;
 };
 

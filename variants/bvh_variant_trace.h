@@ -46,7 +46,7 @@ void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std
   tbb::combinable<TraversalCounters> per_thread;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
     TraversalCounters local;
-    const TraversalContext<W, Count, Simd, Leaf, Cull> ctx(bvh);
+    const TraversalContext<W, Count, Simd, Leaf, Cull> ctx(bvh, v.leaf_tests16_);
     for (size_t i = r.begin(); i != r.end(); ++i) {
       hits[i] = Hit{};
       traverse_as<W, Count, Simd, Quant, Leaf, Cull>(ctx, RayPrecomp(rays[i]), hits[i], local);
@@ -58,6 +58,11 @@ void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std
 
 template <int W>
 void BvhVariant::pick_trace(const BvhOf<W>& bvh) {
+  leaf_tests16_ = opt_.simd && opt_.tests16 && have_leaf_tests16();
+  // The ISA the boxed leaves' tests run in, for the results' provenance.
+  if (bvh.leaf_layout != LeafLayout::refs && opt_.simd && kSimdPieces)
+    report_.extra["leaf_test_lanes"] =
+        detail::LeafTest<false, true, LeafLayout::boxes, W>::uses_tests16(bvh, leaf_tests16_) ? 16 : 8;
   auto pick = [&]<bool Simd>() {
     with_layout(traversal_layout(bvh), [&]<QuantFrames Q, LeafLayout L>() {
       trace_ = &trace_tiles<false, Simd, W, Q, L, true>;

@@ -317,6 +317,7 @@ inline unsigned leaf_obb_mask_scalar(const uint8_t* q, unsigned n, const LeafRay
 
 #if defined(__AVX2__)
 /// leaf_obb_mask_scalar eight segments per step, the same operations per lane.
+/// leaf_boxes16.cpp repeats them in 16 lanes: change both (a test compares them).
 template <LeafLayout Leaf = LeafLayout::obbs>
 [[gnu::always_inline]] inline unsigned leaf_obb_mask(const uint8_t* q, unsigned n, const LeafRay& l, float tnear,
                                                      float tfar, float* entry = nullptr) {

@@ -40,7 +40,8 @@ TraversalLayout traversal_layout(const BvhOf<W>& bvh) {
 
 /// What traversal reads of a hierarchy besides its nodes (the prefetch's
 /// tables, the leaf test's arrays, whether its OBB nodes are quantized),
-/// made once for a run of rays (a variant's tile), not once a ray.
+/// made once for a run of rays (a variant's tile), not once a ray. `tests16`:
+/// boxed leaves may take the 16-lane tests (where have_leaf_tests16()).
 template <int W, bool Count, bool Simd, LeafLayout Leaf, bool Cull = true>
 struct TraversalContext {
   const BvhOf<W>& bvh;
@@ -48,8 +49,8 @@ struct TraversalContext {
   detail::LeafTest<Count, Simd, Leaf, W, Cull> visit_leaf;
   bool quant_obb;  ///< the same for every visit, so the branch on it is predicted
 
-  explicit TraversalContext(const BvhOf<W>& b)
-      : bvh(b), prefetch_node(b), visit_leaf(b), quant_obb(!b.quant_obb_nodes.empty()) {}
+  explicit TraversalContext(const BvhOf<W>& b, bool tests16 = false)
+      : bvh(b), prefetch_node(b), visit_leaf(b, tests16), quant_obb(!b.quant_obb_nodes.empty()) {}
 };
 
 /// Closest hit of one ray through a hierarchy of that layout (Quant, Leaf):

@@ -11,6 +11,7 @@
 
 #include "core/bvh/bvh.h"
 #include "core/bvh/leaf_boxes.h"
+#include "core/bvh/leaf_boxes16.h"
 #include "core/bvh/traverse/counters.h"
 #include "core/bvh/traverse/prefetch.h"
 #include "core/bvh/traverse/stack.h"
@@ -29,10 +30,22 @@ struct LeafTest {
   const uint8_t* records;       ///< boxed leaves
   const Curve* curves;
   unsigned largest_leaf;
+  /// Boxed leaves of up to 16 segments tested in one 16-lane step
+  /// (leaf_boxes16.h), where `tests16` allows it: only the SIMD kernels, and
+  /// only where a leaf may take two eight-lane steps.
+  bool wide;
 
-  explicit LeafTest(const BvhOf<W>& b)
+  LeafTest(const BvhOf<W>& b, bool tests16)
       : bvh(b), leaf_refs(b.leaf_refs.data()), records(b.leaf_records.data()), curves(b.curves->data()),
-        largest_leaf(b.largest_leaf) {}
+        largest_leaf(b.largest_leaf), wide(uses_tests16(b, tests16)) {}
+
+  static bool uses_tests16(const BvhOf<W>& b, bool tests16) {
+#if defined(__AVX2__)
+    return Simd && Boxes && tests16 && b.largest_leaf > 8;
+#else
+    return false;
+#endif
+  }
 
   /// The leaf `ref`; `frame` is a boxed leaf's ray in its box (unused by the
   /// paper's leaves).
@@ -109,7 +122,10 @@ struct LeafTest {
       // entries). In the leaf's order: testing the nearest box first costs
       // more in mispredicted choices than it saves (docs/performance.md).
       alignas(32) float entry[16];
-      const unsigned todo = leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
+      // Every leaf in one step where wide, also those of 8 or fewer (a branch
+      // on the count did not pay, docs/performance.md).
+      const unsigned todo = wide ? leaf_mask16<Leaf>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry)
+                                 : leaf_mask<Leaf, Simd>(codes, count, as_leaf_ray(frame), r.ray.tnear, tfar, entry);
       for (unsigned m = todo; m; m &= m - 1) {
         const unsigned k = unsigned(__builtin_ctz(m));
         if (entry[k] > hit.t) continue;

@@ -1,7 +1,8 @@
 // Boxed leaves (core/bvh/leaf_boxes.h), axis aligned and oriented: the codes
 // hold every segment with a grid unit of margin, the frames traversal derives
 // for a leaf (from an AABB parent and from an OBB parent) find the segments a
-// ray passes through, and the 8-wide tests decide as the scalar ones.
+// ray passes through, and the 8-wide tests decide as the scalar ones, the
+// 16-wide (AVX-512) as the 8-wide.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +12,7 @@
 
 #include "core/bvh/build_prim.h"
 #include "core/bvh/leaf_boxes.h"
+#include "core/bvh/leaf_boxes16.h"
 #include "core/bvh/node_writer.h"
 #include "tests/test_util.h"
 
@@ -288,39 +290,57 @@ TEST(LeafBoxes, LeafRaysOfAxisAlignedFramesAreTheScalarOnesBitForBit) {
   }
 }
 
+/// One random case of the SIMD leaf tests: n ≤ 16 boxes of each kind from
+/// random codes and a ray (as LeafRay for axis-aligned boxes, the inverse
+/// direction, and for oriented ones, the direction), with padding past the
+/// codes that never decides.
+struct CodesCase {
+  unsigned n;
+  std::vector<uint8_t> q, qo;  // axis-aligned codes; oriented ones (read also as axis-coded)
+  LeafRay l, lo;
+  float tfar;
+};
+
+CodesCase random_codes(Rng& rng) {
+  const float inf = std::numeric_limits<float>::infinity();
+  CodesCase c;
+  const unsigned n = c.n = 1 + rng.below(16);
+  c.q.resize(6 * n + 8);
+  for (unsigned k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) {
+      uint8_t x = uint8_t(rng.below(256)), y = uint8_t(rng.below(256));
+      c.q[a * n + k] = std::min(x, y), c.q[(3 + a) * n + k] = std::max(x, y);
+    }
+  for (unsigned i = 6 * n; i < c.q.size(); ++i) c.q[i] = uint8_t(rng.below(256));  // padding: never decides
+  for (int a = 0; a < 3; ++a) {
+    c.l.o[a] = rng.uniform(-100.0f, 360.0f);
+    const float d = rng.below(8) == 0 ? 0.0f : rng.uniform(-1.0f, 1.0f);
+    c.l.d[a] = 1.0f / d;  // ±inf for a ray in a slab's plane
+    c.lo.d[a] = d;
+    if (rng.below(16) == 0) c.l.o[a] = float(c.q[a * n]);  // on a box's face
+    c.lo.o[a] = c.l.o[a];
+  }
+  c.tfar = rng.below(3) == 0 ? inf : rng.uniform(0.0f, 400.0f);
+  // Oriented boxes from random codes: any rotation, bounds around the grid.
+  c.qo.resize(leaf_code_bytes(LeafLayout::obbs) * n + kLeafCodePadding);
+  for (auto& x : c.qo) x = uint8_t(rng.below(256));
+  for (unsigned k = 0; k < n; ++k)
+    for (int row = 0; row < 3; ++row) {
+      int16_t a = int16_t(rng.uniform(-100, 400) * kObbBoundScale), b = int16_t(rng.uniform(-100, 400) * kObbBoundScale);
+      const int16_t lo = std::min(a, b), hi = std::max(a, b);
+      std::memcpy(&c.qo[kObbRotationBytes * n + 2 * (row * n + k)], &lo, 2);
+      std::memcpy(&c.qo[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], &hi, 2);
+    }
+  return c;
+}
+
 TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
   Rng rng(13);
-  const float inf = std::numeric_limits<float>::infinity();
   size_t taken = 0, taken_axis = 0, total = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    const unsigned n = 1 + rng.below(16);
-    std::vector<uint8_t> q(6 * n + 8);
-    for (unsigned k = 0; k < n; ++k)
-      for (int a = 0; a < 3; ++a) {
-        uint8_t x = uint8_t(rng.below(256)), y = uint8_t(rng.below(256));
-        q[a * n + k] = std::min(x, y), q[(3 + a) * n + k] = std::max(x, y);
-      }
-    for (unsigned i = 6 * n; i < q.size(); ++i) q[i] = uint8_t(rng.below(256));  // padding: never decides
-    LeafRay l, lo;  // for axis-aligned boxes (inverse direction) and oriented ones (direction)
-    for (int a = 0; a < 3; ++a) {
-      l.o[a] = rng.uniform(-100.0f, 360.0f);
-      const float d = rng.below(8) == 0 ? 0.0f : rng.uniform(-1.0f, 1.0f);
-      l.d[a] = 1.0f / d;  // ±inf for a ray in a slab's plane
-      lo.d[a] = d;
-      if (rng.below(16) == 0) l.o[a] = float(q[a * n]);  // on a box's face
-      lo.o[a] = l.o[a];
-    }
-    const float tfar = rng.below(3) == 0 ? inf : rng.uniform(0.0f, 400.0f);
-    // Oriented boxes from random codes: any rotation, bounds around the grid.
-    std::vector<uint8_t> qo(leaf_code_bytes(LeafLayout::obbs) * n + kLeafCodePadding);
-    for (auto& x : qo) x = uint8_t(rng.below(256));
-    for (unsigned k = 0; k < n; ++k)
-      for (int row = 0; row < 3; ++row) {
-        int16_t a = int16_t(rng.uniform(-100, 400) * kObbBoundScale), b = int16_t(rng.uniform(-100, 400) * kObbBoundScale);
-        const int16_t lo = std::min(a, b), hi = std::max(a, b);
-        std::memcpy(&qo[kObbRotationBytes * n + 2 * (row * n + k)], &lo, 2);
-        std::memcpy(&qo[kObbRotationBytes * n + 2 * ((3 + row) * n + k)], &hi, 2);
-      }
+    const CodesCase c = random_codes(rng);
+    const unsigned n = c.n;
+    const float tfar = c.tfar;
     // And where the ray enters each box that it enters, bit for bit (traversal
     // tests a leaf's segments nearest first by these).
     float e_simd[16], e_scalar[16];
@@ -329,20 +349,20 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
         if (mask >> k & 1 && std::memcmp(&e_simd[k], &e_scalar[k], sizeof(float)) != 0) return false;
       return true;
     };
-    const unsigned osimd = leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar, e_simd);
-    ASSERT_EQ(osimd, leaf_obb_mask_scalar(qo.data(), n, lo, 0.0f, tfar, e_scalar))
+    const unsigned osimd = leaf_obb_mask(c.qo.data(), n, c.lo, 0.0f, tfar, e_simd);
+    ASSERT_EQ(osimd, leaf_obb_mask_scalar(c.qo.data(), n, c.lo, 0.0f, tfar, e_scalar))
         << "trial " << trial << ", " << n << " oriented boxes";
     ASSERT_TRUE(same_entries(osimd)) << "trial " << trial << ", " << n << " oriented boxes";
-    ASSERT_EQ(osimd, leaf_obb_mask(qo.data(), n, lo, 0.0f, tfar)) << "the entries change nothing";
+    ASSERT_EQ(osimd, leaf_obb_mask(c.qo.data(), n, c.lo, 0.0f, tfar)) << "the entries change nothing";
     // The same codes read as axis-coded boxes (3 bytes of axis, then bounds):
     // any axis, on the octahedron or not, decides alike in both tests.
-    const unsigned asimd = leaf_obb_mask<LeafLayout::axis_obbs>(qo.data(), n, lo, 0.0f, tfar, e_simd);
-    ASSERT_EQ(asimd, leaf_obb_mask_scalar<LeafLayout::axis_obbs>(qo.data(), n, lo, 0.0f, tfar, e_scalar))
+    const unsigned asimd = leaf_obb_mask<LeafLayout::axis_obbs>(c.qo.data(), n, c.lo, 0.0f, tfar, e_simd);
+    ASSERT_EQ(asimd, leaf_obb_mask_scalar<LeafLayout::axis_obbs>(c.qo.data(), n, c.lo, 0.0f, tfar, e_scalar))
         << "trial " << trial << ", " << n << " axis-coded boxes";
     ASSERT_TRUE(same_entries(asimd)) << "trial " << trial << ", " << n << " axis-coded boxes";
     taken_axis += unsigned(__builtin_popcount(asimd));
-    const unsigned simd = leaf_box_mask(q.data(), n, l, 0.0f, tfar, e_simd);
-    ASSERT_EQ(simd, leaf_box_mask_scalar(q.data(), n, l, 0.0f, tfar, e_scalar))
+    const unsigned simd = leaf_box_mask(c.q.data(), n, c.l, 0.0f, tfar, e_simd);
+    ASSERT_EQ(simd, leaf_box_mask_scalar(c.q.data(), n, c.l, 0.0f, tfar, e_scalar))
         << "trial " << trial << ", " << n << " boxes";
     ASSERT_TRUE(same_entries(simd)) << "trial " << trial << ", " << n << " boxes";
     ASSERT_EQ(simd >> n, 0u) << "a lane beyond the leaf";
@@ -352,6 +372,34 @@ TEST(LeafBoxes, EightWideTestsDecideAsTheScalarOnes) {
   EXPECT_GT(taken, total / 100) << "some boxes are entered";
   EXPECT_GT(taken_axis, 0u) << "some axis-coded boxes are entered";
   EXPECT_LT(taken, total / 2) << "and many are not";
+}
+
+// The 16-lane tests against the eight-lane ones: the same mask and every
+// entry of the leaf's segments the same bits, whether entered or not. Each
+// case's codes are copied to a buffer that ends where they do, so that
+// AddressSanitizer (the asan preset) reports any read past them.
+TEST(LeafBoxes, SixteenLaneTestsDecideAsTheEightLaneOnes) {
+  if (!have_leaf_tests16()) GTEST_SKIP() << "this CPU or build has no AVX-512 leaf tests";
+  Rng rng(17);
+  size_t taken = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const CodesCase c = random_codes(rng);
+    const unsigned n = c.n;
+    alignas(64) float e8[16], e16[16];
+    auto check = [&]<LeafLayout L>(const std::vector<uint8_t>& codes, const LeafRay& ray, const char* what) {
+      const std::vector<uint8_t> exact(codes.begin(), codes.begin() + leaf_code_bytes(L) * n);
+      const unsigned m8 = leaf_mask<L, true>(codes.data(), n, ray, 0.0f, c.tfar, e8);
+      const unsigned m16 = leaf_mask16<L>(exact.data(), n, ray, 0.0f, c.tfar, e16);
+      EXPECT_EQ(m16, m8) << "trial " << trial << ", " << n << " " << what;
+      EXPECT_EQ(std::memcmp(e8, e16, n * sizeof(float)), 0) << "trial " << trial << ", " << n << " " << what;
+      taken += unsigned(__builtin_popcount(m16));
+    };
+    check.template operator()<LeafLayout::boxes>(c.q, c.l, "boxes");
+    check.template operator()<LeafLayout::obbs>(c.qo, c.lo, "oriented boxes");
+    check.template operator()<LeafLayout::axis_obbs>(c.qo, c.lo, "axis-coded boxes");
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(taken, 1000u) << "some boxes are entered";
 }
 
 }  // namespace
