@@ -12,6 +12,7 @@
 #include <tbb/info.h>
 
 #include "core/bvh/huge_pages.h"
+#include "core/bvh/leaf_boxes16.h"
 #include "variants/embree.h"
 
 namespace hb {
@@ -102,6 +103,8 @@ nlohmann::json provenance() {
                {"cores", std::thread::hardware_concurrency()},
                {"tbb_concurrency", tbb::info::default_concurrency()}}},
       {"compiler", {{"version", kCompiler}, {"build_type", HB_BUILD_TYPE}, {"flags", HB_CXX_FLAGS}}},
+      // What "kernel": "simd" runs here for leaves of more than 8: 16 AVX-512 lanes or 8 AVX2 ones.
+      {"leaf_test_lanes", have_leaf_tests16() ? 16 : 8},
       {"embree", embree_library_info()},
       // Page size changes speed at the paper's scale: what was asked, and the kernel's policy.
       {"huge_pages", {{"asked", huge_pages_enabled()},

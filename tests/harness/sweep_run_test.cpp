@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "core/bvh/leaf_boxes16.h"
 #include "core/curve/theta_search.h"
 #include "core/error.h"
 #include "core/hair/generate.h"
@@ -140,6 +141,7 @@ TEST(Sweep, WritesEveryRowWithProvenance) {
   EXPECT_FALSE(meta["embree"]["version"].get<std::string>().empty());
   EXPECT_TRUE(meta["compiler"].contains("flags"));
   EXPECT_TRUE(meta["huge_pages"]["asked"].is_boolean() && meta["huge_pages"]["transparent_hugepage"].is_string());
+  EXPECT_EQ(meta["leaf_test_lanes"], have_leaf_tests16() ? 16 : 8);
   EXPECT_TRUE(meta["git"].contains("commit") && meta["git"].contains("dirty"));
   // No path of the checkout: clones of one commit write the same provenance
   // (config_file is the path as given, here the test's own absolute one).

@@ -185,6 +185,16 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     scalar_p.options["kernel"] = "scalar";
     std::unique_ptr<Variant> scalar = info.make();
     scalar->build(s.curves, scalar_p);
+    // Leaves of more than 8 take the 16-lane tests where the CPU has them
+    // (leaf_boxes16.h); the AVX2 kernels must give the same hits.
+    std::unique_ptr<Variant> avx2;
+    if (c.leaf != "refs" && c.leaf_size > 8) {
+      VariantParams avx2_p = p;
+      avx2_p.options["kernel"] = "avx2";
+      avx2 = info.make();
+      avx2->build(s.curves, avx2_p);
+      if (kSimdPieces) { EXPECT_EQ(avx2->report().extra.value("leaf_test_lanes", 0), 8); }
+    }
     for (const auto& [kind, rays] : s.rays) {
       std::vector<Hit> got(rays.size()), counted(rays.size()), reference(rays.size());
       v->trace(rays, got);
@@ -194,6 +204,11 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       size_t u_differs = 0;
       for (size_t i = 0; i < rays.size(); ++i) u_differs += got[i].valid() && got[i].u != reference[i].u;
       EXPECT_EQ(u_differs, 0u) << "SIMD and scalar kernels give different u, " << kind;
+      if (avx2) {
+        std::vector<Hit> eight(rays.size());
+        avx2->trace(rays, eight);
+        EXPECT_TRUE(test::same_hits(rays, eight, got, 0.0f)) << "16-lane and 8-lane leaf tests differ, " << kind;
+      }
       std::vector<Hit> scalar_counted(rays.size());
       std::optional<TraversalCounters> counters = v->trace_counted(rays, counted);
       std::optional<TraversalCounters> scalar_counters = scalar->trace_counted(rays, scalar_counted);
@@ -227,6 +242,10 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
     if (c.variant == "quant-bt" || c.variant == "quant-b" || c.variant == "inner-obb-bt") obb = ObbPlacement::inner_only;
     bool quantized = c.variant.find("quant") == 0;
     ASSERT_EQ(bv->width(), c.width);
+    if (c.leaf != "refs" && kSimdPieces) {
+      const unsigned largest = c.width == 8 ? bv->bvh8().largest_leaf : bv->bvh().largest_leaf;
+      EXPECT_EQ(r.extra.value("leaf_test_lanes", 0), have_leaf_tests16() && largest > 8 ? 16 : 8);
+    }
     if (c.width == 8) {
       EXPECT_TRUE(bv->bvh().aabb_nodes.empty() && bv->bvh().leaf_ref_count() == 0) << "the 4-wide arrays stay empty";
       check_arrays(bv->bvh8(), r, s, expected, obb, quantized, c, theta);
