@@ -61,8 +61,7 @@ void BvhVariant::pick_trace(const BvhOf<W>& bvh) {
   leaf_tests16_ = opt_.simd && opt_.tests16 && have_leaf_tests16();
   // The ISA the boxed leaves' tests run in, for the results' provenance.
   if (bvh.leaf_layout != LeafLayout::refs && opt_.simd && kSimdPieces)
-    report_.extra["leaf_test_lanes"] =
-        detail::LeafTest<false, true, LeafLayout::boxes, W>::uses_tests16(bvh, leaf_tests16_) ? 16 : 8;
+    report_.extra["leaf_test_lanes"] = detail::uses_leaf_tests16(bvh, opt_.simd, leaf_tests16_) ? 16 : 8;
   auto pick = [&]<bool Simd>() {
     with_layout(traversal_layout(bvh), [&]<QuantFrames Q, LeafLayout L>() {
       trace_ = &trace_tiles<false, Simd, W, Q, L, true>;

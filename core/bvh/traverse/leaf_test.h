@@ -20,6 +20,14 @@
 
 namespace hb::detail {
 
+/// Whether a hierarchy's boxed leaves take the 16-lane tests (leaf_boxes16.h):
+/// SIMD kernels built with AVX2, `allowed` (the CPU has the tests and the
+/// variant's kernel asks for them), and a leaf that may take two eight-lane steps.
+template <int W>
+bool uses_leaf_tests16(const BvhOf<W>& b, bool simd, bool allowed) {
+  return kSimdPieces && simd && allowed && b.leaf_layout != LeafLayout::refs && b.largest_leaf > 8;
+}
+
 /// The leaf test of a hierarchy, made once per ray: what it reads of the
 /// hierarchy is loaded once, not at every leaf.
 template <bool Count, bool Simd, LeafLayout Leaf, int W, bool Cull = true>
@@ -30,22 +38,11 @@ struct LeafTest {
   const uint8_t* records;       ///< boxed leaves
   const Curve* curves;
   unsigned largest_leaf;
-  /// Boxed leaves of up to 16 segments tested in one 16-lane step
-  /// (leaf_boxes16.h), where `tests16` allows it: only the SIMD kernels, and
-  /// only where a leaf may take two eight-lane steps.
-  bool wide;
+  bool wide;  ///< boxed leaves tested in one 16-lane step (uses_leaf_tests16)
 
   LeafTest(const BvhOf<W>& b, bool tests16)
       : bvh(b), leaf_refs(b.leaf_refs.data()), records(b.leaf_records.data()), curves(b.curves->data()),
-        largest_leaf(b.largest_leaf), wide(uses_tests16(b, tests16)) {}
-
-  static bool uses_tests16(const BvhOf<W>& b, bool tests16) {
-#if defined(__AVX2__)
-    return Simd && Boxes && tests16 && b.largest_leaf > 8;
-#else
-    return false;
-#endif
-  }
+        largest_leaf(b.largest_leaf), wide(uses_leaf_tests16(b, Simd, tests16)) {}
 
   /// The leaf `ref`; `frame` is a boxed leaf's ray in its box (unused by the
   /// paper's leaves).
