@@ -7,11 +7,12 @@
 #   count-instructions-split.py CALLGRIND_FILE BINARY RAYS TRAVERSAL_H
 import collections, functools, re, subprocess, sys
 cg, binary, rays, source = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-# The uncounted traversal loops (Count = false): every timed pass runs in them, nothing else does.
+# The uncounted traversal loops (Count = false), one ray at a time or rays in turn: every timed
+# pass runs in them, nothing else does.
 ranges = []
 for line in subprocess.run(["nm", "-S", binary], capture_output=True, text=True, check=True).stdout.splitlines():
     f = line.split()
-    if len(f) == 4 and re.search(r"traverse_asILi\d+ELb0E", f[3]):
+    if len(f) == 4 and re.search(r"(traverse_as|traverse_in_turn)ILi\d+ELb0E", f[3]):
         ranges.append((int(f[0], 16), int(f[0], 16) + int(f[1], 16)))
 if not ranges:
     sys.exit("count-instructions: no traverse_as symbols in " + binary)
@@ -23,16 +24,20 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
     elif re.search(r"^\s*default:", text):
         bounds.append((n, "dispatch"))
-    elif "order_children(" in text or "stack.put(" in text:
+    elif "order_children(" in text or "stack_.put(" in text:
         bounds.append((n, "order, push, pop"))
-    elif "prefetch_node(f.ref" in text:
+    elif "prefetch_node(f_.ref" in text:
         bounds.append((n, "push: prefetch"))
-    elif "auto needs_frame" in text or "needs_frame(f.ref" in text:
+    elif "needs_frame(f_.ref" in text or "static bool needs_frame(" in text:
         bounds.append((n, "push: frames"))
-    elif "NodePrefetch<" in text or "RawArray<StackEntry" in text:
+    elif "(Ahead) ctx.prefetch_node" in text:
+        bounds.append((n, "in turn: prefetch"))
+    elif "bool start(" in text or "class RayWalk" in text:
         bounds.append((n, "setup"))
-    elif "for (;;) {" in text and not any(w == "dispatch" for _, w in bounds):
+    elif "f_.n = 0;" in text or "while (walk." in text:
         bounds.append((n, "dispatch"))
+    elif "void traverse_in_turn(" in text:
+        bounds.append((n, "in turn: slots"))
 def case_of(line):
     name = "setup"
     for start, what in bounds:
@@ -51,8 +56,11 @@ def demangle(symbol):
 # cost shows as its node test and a leaf's as its boxes and curve tests.
 LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_quant_obb", "detail::visit_obb",
                 "detail::found_quant_children", "detail::LeafTest::operator")
+def is_walk(f):
+    """A frame of the loop itself: traverse_as, traverse_in_turn or the walk they step."""
+    return bool(f) and ("traverse_as" in f or "traverse_in_turn" in f or "RayWalk" in f)
 def in_loop(f):
-    return bool(f) and ("traverse_as" in f or demangle(f) in LOOP_HELPERS)
+    return is_walk(f) or (bool(f) and demangle(f) in LOOP_HELPERS)
 callee_of = {}
 for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",
@@ -66,9 +74,9 @@ for lo, hi in ranges:
         if m:
             after_instruction = True
             # frames: (function, location) innermost first. The case is the line of the
-            # innermost frame of traverse_as itself (or of a lambda in it); the callee is the
+            # innermost frame of the loop itself (or of a lambda in it); the callee is the
             # frame inlined into the innermost frame of the loop or its pieces.
-            k = next((i for i, (f, _) in enumerate(frames) if f and "traverse_as" in f), None)
+            k = next((i for i, (f, _) in enumerate(frames) if is_walk(f)), None)
             if k is None:
                 callee_of[int(m.group(1), 16)] = ("?", "")
             else:

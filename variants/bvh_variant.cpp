@@ -153,6 +153,15 @@ const std::vector<BvhOptionRow>& option_table() {
         /*later=*/true},
        false,
        [](BvhOptions& o, const json& v) { o.quant_obb = v == "quantized"; }},
+      {{"rays_in_turn", T::integer, 1,
+        "1: a thread traces one ray at a time, as Embree's rtcIntersect1; k (2-8): our extension, k rays in "
+        "turn, each taking one node visit and asking for its next node's lines while the others take theirs, "
+        "so that one ray's wait on memory overlaps the others' work (simd and avx2 kernels). The same hits and "
+        "counters",
+        {1, 2, 3, 4, 5, 6, 7, 8},
+        /*later=*/true},
+       false,
+       [](BvhOptions& o, const json& v) { o.rays_in_turn = v.get<unsigned>(); }},
       {{"quant_frame", T::string, "parent",
         "parent: the paper's quantized nodes (56 B; 112 B 8-wide), coded in the box their parent keeps for "
         "them, which traversal carries; own: our extension, each node also stores its grid's origin and step "
@@ -180,6 +189,9 @@ BvhOptions decode_options(const VariantInfo& info, const nlohmann::json& options
     row.set(out, value);
     extra[key] = value;
   }
+  if (out.rays_in_turn > 1 && !out.simd)
+    throw Error(info.name + ": option rays_in_turn above 1 takes kernel \"simd\" or \"avx2\" (the scalar kernel is the "
+                "reference, one ray at a time)");
   if (!out.cull && out.leaf != LeafLayout::refs)
     throw Error(info.name + ": option cull \"off\" takes leaf \"refs\" only (boxed leaves test their boxes instead)");
   return out;

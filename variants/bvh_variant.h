@@ -34,6 +34,7 @@ struct BvhOptions {
   unsigned fill = 0;                   ///< fill: split children of more than this while slots are free
   unsigned fill_cost = 16;             ///< fill_cost: a leaf visit's cost in box tests (0: split always)
   bool quant_obb = false;              ///< obb_node: full (false) or quantized
+  unsigned rays_in_turn = 1;           ///< rays_in_turn: rays a thread traces in turn (traverse_in_turn)
 };
 
 class BvhVariant final : public Variant {

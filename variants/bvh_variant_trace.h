@@ -47,9 +47,18 @@ void BvhVariant::trace_tiles(const BvhVariant& v, std::span<const Ray> rays, std
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), kTileRays), [&](const tbb::blocked_range<size_t>& r) {
     TraversalCounters local;
     const TraversalContext<W, Count, Simd, Leaf, Cull> ctx(bvh, v.leaf_tests16_);
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      hits[i] = Hit{};
-      traverse_as<W, Count, Simd, Quant, Leaf, Cull>(ctx, RayPrecomp(rays[i]), hits[i], local);
+    // Rays in turn only with the SIMD kernels, so the scalar reference
+    // instantiates one traversal loop.
+    if (Simd && v.opt_.rays_in_turn > 1) {
+      if constexpr (Simd)
+        traverse_in_turn<W, Count, Simd, Quant, Leaf, Cull>(ctx, rays.subspan(r.begin(), r.size()),
+                                                            hits.subspan(r.begin(), r.size()),
+                                                            int(v.opt_.rays_in_turn), local);
+    } else {
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        hits[i] = Hit{};
+        traverse_as<W, Count, Simd, Quant, Leaf, Cull>(ctx, RayPrecomp(rays[i]), hits[i], local);
+      }
     }
     if constexpr (Count) per_thread.local() += local;
   });

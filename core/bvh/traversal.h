@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <span>
 
 #include "core/bvh/bvh.h"
 #include "core/bvh/traverse/child_order.h"
@@ -53,88 +54,186 @@ struct TraversalContext {
       : bvh(b), prefetch_node(b), visit_leaf(b, tests16), quant_obb(!b.quant_obb_nodes.empty()) {}
 };
 
-/// Closest hit of one ray through a hierarchy of that layout (Quant, Leaf):
-/// only the paper's quantized nodes and boxed leaves keep frames, so the
-/// others skip all work for them. It descends into the nearest child directly
-/// and pushes the others far to near. A stack entry is 16 bytes; frames go to
-/// a parallel array. Cull false drops the leaves' hull cull (an ablation:
-/// the paper's leaf test); the hits are the same. `hit` comes in as the best
-/// so far (usually none). Hits name the model's curve (Bvh::model_curve),
-/// which also breaks ties as brute force does. Simd selects the SIMD node
-/// tests and the AVX piece test, which give the scalar reference's hits bit
-/// for bit (tests/variants checks it).
+/// Closest hit of one ray through a hierarchy of that layout (Quant, Leaf),
+/// as a walk of node visits that can pause after any visit: traverse_as
+/// takes a ray's visits one after another, traverse_in_turn those of several
+/// rays in turn. Only the paper's quantized nodes and boxed leaves keep
+/// frames, so the others skip all work for them. It descends into the nearest
+/// child directly and pushes the others far to near. A stack entry is 16
+/// bytes; frames go to a parallel array. Cull false drops the leaves' hull
+/// cull (an ablation: the paper's leaf test); the hits are the same. The hit
+/// starts as the best so far (usually none). Hits name the model's curve
+/// (Bvh::model_curve), which also breaks ties as brute force does, so the
+/// order in which rays take their visits changes no hit. Simd selects the
+/// SIMD node tests and the AVX piece test, which give the scalar reference's
+/// hits bit for bit (tests/variants checks it).
 template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
-void traverse_as(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, const RayPrecomp& r, Hit& hit,
-                 TraversalCounters& counters) {
-  using namespace detail;
-  const BvhOf<W>& bvh = ctx.bvh;
-  if (bvh.root.is_empty() || !r.valid()) return;
-  constexpr bool Boxes = Leaf != LeafLayout::refs;
-  const NodePrefetch<W, Leaf>& prefetch_node = ctx.prefetch_node;
-  const LeafTest<Count, Simd, Leaf, W, Cull>& visit_leaf = ctx.visit_leaf;
-  const bool quant_obb = ctx.quant_obb;
-  auto needs_frame = [](NodeRef c) {
-    return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (Boxes && c.type() == NodeType::leaf);
+class RayWalk {
+ public:
+  using Context = TraversalContext<W, Count, Simd, Leaf, Cull>;
+  /// What a walk indexes: the found children and the stacks. They live
+  /// apart from its other state, which the compiler can then keep in
+  /// registers (stores into the arrays could otherwise alias it).
+  struct Arrays {
+    detail::Found<W> f;
+    detail::RawArray<detail::StackEntry, traversal_stack_size(W)> stack;
+    detail::RawArray<detail::ChildFrame, traversal_stack_size(W)> frames;
   };
-  RawArray<StackEntry, traversal_stack_size(W)> stack;
-  RawArray<ChildFrame, traversal_stack_size(W)> frames;
-  int sp = 0;
-  NodeRef ref = bvh.root;
-  // The frame of `ref`, if it needs one: the root's box, or the ray in it.
-  ChildFrame frame = Boxes && ref.type() == NodeType::leaf ? as_frame(leaf_ray<Leaf>(r, bvh.root_box)) : as_frame(bvh.root_box);
-  Found<W> f;
-  // Found child c pushed (its lines asked for at once), or visited next.
-  auto push = [&](int c) __attribute__((always_inline)) {
-    prefetch_node(f.ref[c]);
-    if (needs_frame(f.ref[c])) frames.put(sp, f.frame[c]);
-    stack.put(sp++, {f.ref[c], f.entry[c]});
-  };
-  auto go_to = [&](int c) __attribute__((always_inline)) {
-    ref = f.ref[c];
-    if (needs_frame(ref)) frame = f.frame[c];
-  };
-  for (;;) {
-    const float tfar = std::min(r.ray.tfar, hit.t);
-    f.n = 0;
+  explicit RayWalk(Arrays& a) : a_(&a) {}
+
+  /// Ray r (which must outlive the walk) toward `hit`; false when it has
+  /// nothing to visit.
+  [[gnu::always_inline]] bool start(const Context& ctx, const RayPrecomp& r, Hit& hit) {
+    const BvhOf<W>& bvh = ctx.bvh;
+    if (bvh.root.is_empty() || !r.valid()) return false;
+    bvh_ = &bvh;
+    quant_obb_ = ctx.quant_obb;
+    r_ = &r;
+    hit_ = &hit;
+    sp_ = 0;
+    ref_ = bvh.root;
+    // The frame of the root, if it needs one: its box, or the ray in it.
+    frame_ = kBoxes && ref_.type() == NodeType::leaf ? detail::as_frame(leaf_ray<Leaf>(r, bvh.root_box))
+                                                     : detail::as_frame(bvh.root_box);
+    return true;
+  }
+
+  /// One node visit; false when no node is left that the ray can reach before
+  /// its closest hit. Ahead: the next node's lines are asked for at once, for
+  /// a walk that pauses now (traverse_in_turn).
+  template <bool Ahead>
+  [[gnu::always_inline]] bool step(const Context& ctx, TraversalCounters& counters) {
+    using namespace detail;
+    const BvhOf<W>& bvh = *bvh_;
+    const RayPrecomp& r = *r_;
+    detail::Found<W>& f_ = a_->f;
+    auto& stack_ = a_->stack;
+    auto& frames_ = a_->frames;
+    // Found child c pushed (its lines asked for at once), or visited next.
+    auto push = [&](int c) __attribute__((always_inline)) {
+      ctx.prefetch_node(f_.ref[c]);
+      if (needs_frame(f_.ref[c])) frames_.put(sp_, f_.frame[c]);
+      stack_.put(sp_++, {f_.ref[c], f_.entry[c]});
+    };
+    auto go_to = [&](int c) __attribute__((always_inline)) {
+      ref_ = f_.ref[c];
+      if (needs_frame(ref_)) frame_ = f_.frame[c];
+    };
+    f_.n = 0;
+    const float tfar = std::min(r.ray.tfar, hit_->t);
     // On the type's low two bits: obb4 (5) goes with obb (1), quant_framed
     // (6) with quant (2), and a reference here is never empty (4), so four
     // cases.
     static_assert((unsigned(NodeType::obb4) & 3u) == unsigned(NodeType::obb) && unsigned(NodeType::empty) == 4);
     static_assert((unsigned(NodeType::quant_framed) & 3u) == unsigned(NodeType::quant));
-    assert(!ref.is_empty() && (W == 8 || ref.type() != NodeType::obb4));
-    switch (NodeType(ref.bits & 3u)) {
+    assert(!ref_.is_empty() && (W == 8 || ref_.type() != NodeType::obb4));
+    switch (NodeType(ref_.bits & 3u)) {
       case NodeType::aabb:
         if constexpr (Count) ++counters.visits_aabb;
-        visit_aabb<Simd, Quant, Leaf>(bvh.aabb_nodes[ref.index()], r, tfar, f);
+        visit_aabb<Simd, Quant, Leaf>(bvh.aabb_nodes[ref_.index()], r, tfar, f_);
         break;
       case NodeType::quant:
         if constexpr (Count) ++counters.visits_quant;
-        visit_quant<Simd, Quant, Leaf>(bvh, ref, frame, r, tfar, f);
+        visit_quant<Simd, Quant, Leaf>(bvh, ref_, frame_, r, tfar, f_);
         break;
       case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
-        if (W == 8 && ref.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref.index()], r, tfar, f);
-        else if (quant_obb) visit_quant_obb<Simd, Leaf>(bvh.quant_obb_nodes[ref.index()], r, tfar, f);
-        else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref.index()], r, tfar, f);
+        if (W == 8 && ref_.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref_.index()], r, tfar, f_);
+        else if (quant_obb_) visit_quant_obb<Simd, Leaf>(bvh.quant_obb_nodes[ref_.index()], r, tfar, f_);
+        else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref_.index()], r, tfar, f_);
         break;
       case NodeType::leaf:
-        visit_leaf(ref, frame, r, tfar, hit, counters);
+        ctx.visit_leaf(ref_, frame_, r, tfar, *hit_, counters);
         break;
       default:
         break;
     }
-    if (order_children(f, push, go_to)) continue;
-    // Pop the next node the ray can still reach before its closest hit.
-    for (;;) {
-      if (sp == 0) return;
-      const StackEntry& e = stack[--sp];
-      if (e.entry <= std::min(r.ray.tfar, hit.t)) break;
+    if (!order_children(f_, push, go_to)) {
+      // Pop the next node the ray can still reach before its closest hit.
+      for (;;) {
+        if (sp_ == 0) return false;
+        const StackEntry& e = stack_[--sp_];
+        if (e.entry <= std::min(r.ray.tfar, hit_->t)) break;
+      }
+      ref_ = stack_[sp_].ref;
+      if (needs_frame(ref_)) frame_ = frames_[sp_];
     }
-    ref = stack[sp].ref;
-    if (needs_frame(ref)) frame = frames[sp];
+    if constexpr (Ahead) ctx.prefetch_node(ref_);
+    return true;
+  }
+
+ private:
+  static constexpr bool kBoxes = Leaf != LeafLayout::refs;
+  [[gnu::always_inline]] static bool needs_frame(NodeRef c) {
+    return (Quant == QuantFrames::parent && c.type() == NodeType::quant) || (kBoxes && c.type() == NodeType::leaf);
+  }
+
+  // Copies of what every visit reads, so that one ray's walk keeps them in
+  // registers (stores to the stacks could alias them in the context).
+  const BvhOf<W>* bvh_ = nullptr;
+  bool quant_obb_ = false;
+  const RayPrecomp* r_ = nullptr;
+  Hit* hit_ = nullptr;
+  NodeRef ref_;                ///< the node visited next
+  detail::ChildFrame frame_;   ///< its frame, if it needs one
+  int sp_ = 0;
+  Arrays* a_;
+};
+
+/// One ray's closest hit, its visits one after another.
+template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
+void traverse_as(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, const RayPrecomp& r, Hit& hit,
+                 TraversalCounters& counters) {
+  using Walk = RayWalk<W, Count, Simd, Quant, Leaf, Cull>;
+  typename Walk::Arrays arrays;
+  Walk walk(arrays);
+  if (!walk.start(ctx, r, hit)) return;
+  while (walk.template step<false>(ctx, counters)) {
   }
 }
 
+/// The most rays traverse_in_turn takes in turn.
+inline constexpr int kMaxRaysInTurn = 8;
+
+/// hits[i] = the closest hit of rays[i] (from none), up to `in_turn` rays
+/// (1 … kMaxRaysInTurn) at a time: each takes one node visit and asks for
+/// the lines of its next node, and the others take theirs while those lines
+/// come, so that one ray's wait on memory overlaps the others' work. A ray
+/// that is done makes room for the next. Each ray makes the same visits, so
+/// has the same hit and counters, as through traverse_as.
+template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
+void traverse_in_turn(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, std::span<const Ray> rays,
+                      std::span<Hit> hits, int in_turn, TraversalCounters& counters) {
+  assert(in_turn >= 1 && in_turn <= kMaxRaysInTurn && rays.size() == hits.size());
+  using Walk = RayWalk<W, Count, Simd, Quant, Leaf, Cull>;
+  typename Walk::Arrays arrays[kMaxRaysInTurn];
+  Walk walk[kMaxRaysInTurn] = {Walk(arrays[0]), Walk(arrays[1]), Walk(arrays[2]), Walk(arrays[3]),
+                               Walk(arrays[4]), Walk(arrays[5]), Walk(arrays[6]), Walk(arrays[7])};
+  static_assert(kMaxRaysInTurn == 8);
+  detail::RawArray<RayPrecomp, kMaxRaysInTurn> ray;
+  size_t next = 0;
+  // Slot s starts the next ray that has anything to visit; false when none is left.
+  auto start = [&](int s) __attribute__((always_inline)) {
+    while (next < rays.size()) {
+      const size_t i = next++;
+      hits[i] = Hit{};
+      ray.put(s, RayPrecomp(rays[i]));
+      if (walk[s].start(ctx, ray[s], hits[i])) return true;
+    }
+    return false;
+  };
+  int live[kMaxRaysInTurn];  // the slots with a ray under way
+  int n = 0;
+  for (int s = 0; s < in_turn; ++s)
+    if (start(s)) live[n++] = s;
+  while (n > 0) {
+    for (int j = 0; j < n;) {
+      const int s = live[j];
+      if (walk[s].template step<true>(ctx, counters) || start(s)) ++j;
+      else live[j] = live[--n];
+    }
+  }
+}
 /// The same, its context made for this one ray.
 template <int W, bool Count, bool Simd, QuantFrames Quant, LeafLayout Leaf, bool Cull = true>
 void traverse_as(const BvhOf<W>& bvh, const RayPrecomp& r, Hit& hit, TraversalCounters& counters) {

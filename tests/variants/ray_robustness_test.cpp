@@ -71,6 +71,12 @@ std::vector<RayCase> awkward_rays() {
     grazing.rays.push_back(Ray{target - d * 3.0f, d});
   }
   cases.push_back(grazing);
+  // The grazing rays with a degenerate one in every seventh place: rays
+  // traced in turn skip those without losing their place.
+  RayCase mixed{"grazing and degenerate", grazing.rays};
+  const std::vector<Ray>& degenerate = cases.front().rays;
+  for (size_t i = 0; i < mixed.rays.size(); i += 7) mixed.rays[i] = degenerate[(i / 7) % degenerate.size()];
+  cases.push_back(mixed);
   return cases;
 }
 
@@ -100,6 +106,7 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
         runs.push_back({&info, {{"obb_node", "quantized"}}});
         runs.push_back({&info, {{"obb_node", "quantized"}, {"width", 8}, {"leaf", "axis-obbs"}}});
       }
+      if (info.exact) runs.push_back({&info, {{"rays_in_turn", 3}, {"width", 8}, {"leaf", "axis-obbs"}}});
     }
     for (const auto& [info_ptr, options] : runs) {
       const VariantInfo& info = *info_ptr;
@@ -113,6 +120,9 @@ TEST(RayRobustness, EveryVariantOfOursMatchesBruteForceOnAwkwardRays) {
       if (std::string(rc.name) == "degenerate") {
         for (size_t i = 0; i < got.size(); ++i) EXPECT_FALSE(got[i].valid()) << info.name << " hit degenerate ray " << i;
         continue;
+      }
+      if (std::string(rc.name) == "grazing and degenerate") {
+        for (size_t i = 0; i < got.size(); i += 7) EXPECT_FALSE(got[i].valid()) << info.name << " hit degenerate ray " << i;
       }
       if (info.exact) {
         EXPECT_TRUE(test::same_hits(rc.rays, truth, got, 0.0f))

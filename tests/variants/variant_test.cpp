@@ -195,6 +195,16 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       avx2->build(s.curves, avx2_p);
       if (kSimdPieces) { EXPECT_EQ(avx2->report().extra.value("leaf_test_lanes", 0), 8); }
     }
+    // Rays traced three in turn (traverse_in_turn) make the same visits, so
+    // give the same hits and counters (at the first θ: one more build).
+    std::unique_ptr<Variant> in_turn;
+    if (theta == thetas.front()) {
+      VariantParams q = p;
+      q.options["rays_in_turn"] = 3;
+      in_turn = info.make();
+      in_turn->build(s.curves, q);
+      EXPECT_EQ(in_turn->report().bvh_hash, v->report().bvh_hash) << "rays_in_turn changed the build";
+    }
     for (const auto& [kind, rays] : s.rays) {
       std::vector<Hit> got(rays.size()), counted(rays.size()), reference(rays.size());
       v->trace(rays, got);
@@ -219,6 +229,18 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
       EXPECT_LE(counters->segment_loads, counters->segment_tests);
       if (c.leaf == "refs") { EXPECT_EQ(counters->segment_loads, counters->segment_tests); }
       EXPECT_TRUE(test::same_hits(rays, got, counted, 0.0f)) << "counting kernel differs";
+      if (in_turn) {
+        std::vector<Hit> turn(rays.size(), Hit{0.5f, 7, 0.5f}), turn_counted(rays.size());
+        in_turn->trace(rays, turn);
+        EXPECT_TRUE(test::same_hits(rays, got, turn, 0.0f)) << "rays in turn give other hits, " << kind;
+        std::optional<TraversalCounters> turn_counters = in_turn->trace_counted(rays, turn_counted);
+        ASSERT_TRUE(turn_counters.has_value());
+        EXPECT_TRUE(test::same_hits(rays, got, turn_counted, 0.0f)) << "rays in turn, counted, give other hits";
+        std::vector<uint64_t> one, three;
+        counters->for_each([&](const char*, uint64_t n) { one.push_back(n); });
+        turn_counters->for_each([&](const char*, uint64_t n) { three.push_back(n); });
+        EXPECT_EQ(one, three) << "rays in turn make other visits, " << kind;
+      }
       EXPECT_GT(counters->visits_leaf, 0u);
       EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);
       // The hull cull (segment_cull.h) skips segments: at most 2^L pieces each,
