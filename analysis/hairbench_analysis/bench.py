@@ -68,7 +68,8 @@ def _name(row: pd.Series) -> str:
     own frame (option quant_frame = own), "nodes filled to k" where the builder split children
     of more than k primitives into a node's free slots (option fill, with its fill_cost),
     "quantized OBB nodes" for OBB nodes of one rotation and 8-bit child boxes (option
-    obb_node = quantized): our extensions of the paper's layout."""
+    obb_node = quantized): our extensions of the paper's layout; "k rays in turn" where a thread
+    traced k rays' walks in turn (option rays_in_turn), our extension of its traversal."""
     options = str(row.get("options", "")).replace(" ", "")
     leaf = {'"leaf":"boxes"': ", boxed leaves", '"leaf":"obbs"': ", oriented leaf boxes",
             '"leaf":"axis-obbs"': ", axis-coded oriented leaf boxes"}
@@ -83,6 +84,9 @@ def _name(row: pd.Series) -> str:
         extension += f", nodes filled to {fill.group(1)}" + (f" (leaf cost {cost.group(1)})" if cost else "")
     if '"obb_node":"quantized"' in options:
         extension += ", quantized OBB nodes"
+    turn = re.search(r'"rays_in_turn":(\d+)', options)
+    if turn and int(turn.group(1)) > 1:
+        extension += f", {turn.group(1)} rays in turn"
     if row["variant"] == row["base_variant"] and not extension:
         return row["variant"]
     return f"{row['variant']} (leaf size {int(row['leaf_size'])}{extension})"

@@ -78,7 +78,11 @@ def test_boxed_leaves_are_named_as_such(tmp_path):
         "woop-b-fill", '{"fill":1,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)
     assert "woop-b-qobb (leaf size 16, oriented leaf boxes, 8-wide, quantized OBB nodes)" in report_with(
         "woop-b-qobb", '{"kernel":"simd","leaf":"obbs","obb_node":"quantized","width":8}', 2)
-    # fill 0 is the paper's builder: nothing to name.
+    assert "woop-b-turn (leaf size 16, oriented leaf boxes, 8-wide, 8 rays in turn)" in report_with(
+        "woop-b-turn", '{"kernel":"simd","leaf":"obbs","rays_in_turn":8,"width":8}', 2)
+    # One ray at a time and fill 0 are the paper's: nothing to name.
+    assert "woop-b-one (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
+        "woop-b-one", '{"kernel":"simd","leaf":"obbs","rays_in_turn":1,"width":8}', 2)
     assert "woop-b-nofill (leaf size 16, oriented leaf boxes, 8-wide)" in report_with(
         "woop-b-nofill", '{"fill":0,"fill_cost":16,"kernel":"simd","leaf":"obbs","width":8}', 2)
 
