@@ -24,18 +24,24 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, m.group(1) + " node" if m.group(1) != "leaf" else "leaf"))
     elif re.search(r"^\s*default:", text):
         bounds.append((n, "dispatch"))
-    elif "order_children(" in text or "stack_.put(" in text:
+    elif "order_children(" in text or "stack.put(" in text:
         bounds.append((n, "order, push, pop"))
-    elif "prefetch_node(f_.ref" in text:
+    elif "prefetch_node(found.ref" in text:
         bounds.append((n, "push: prefetch"))
-    elif "needs_frame(f_.ref" in text or "static bool needs_frame(" in text:
+    elif "needs_frame(found.ref" in text or "static bool needs_frame(" in text:
         bounds.append((n, "push: frames"))
     elif "(Ahead) ctx.prefetch_node" in text:
         bounds.append((n, "in turn: prefetch"))
     elif "bool start(" in text or "class RayWalk" in text:
         bounds.append((n, "setup"))
-    elif "f_.n = 0;" in text or "while (walk." in text:
+    elif "found.n = 0;" in text or "while (walk." in text:
         bounds.append((n, "dispatch"))
+    elif "visit_leaf.curves(" in text:
+        bounds.append((n, "leaf"))
+    elif "const float tfar = std::min(r.ray.tfar" in text:
+        bounds.append((n, "dispatch"))
+    elif "bool pop(" in text:
+        bounds.append((n, "order, push, pop"))
     elif "void traverse_in_turn(" in text:
         bounds.append((n, "in turn: slots"))
 def case_of(line):
@@ -55,12 +61,12 @@ def demangle(symbol):
 # The loop's pieces (core/bvh/traverse/): split by what they call, so that a node visit's
 # cost shows as its node test and a leaf's as its boxes and curve tests.
 LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_quant_obb", "detail::visit_obb",
-                "detail::found_quant_children", "detail::LeafTest::operator")
+                "detail::found_quant_children")
 def is_walk(f):
     """A frame of the loop itself: traverse_as, traverse_in_turn or the walk they step."""
     return bool(f) and ("traverse_as" in f or "traverse_in_turn" in f or "RayWalk" in f)
 def in_loop(f):
-    return is_walk(f) or (bool(f) and demangle(f) in LOOP_HELPERS)
+    return is_walk(f) or (bool(f) and (demangle(f) in LOOP_HELPERS or demangle(f).startswith("detail::LeafTest::")))
 callee_of = {}
 for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",

@@ -79,13 +79,12 @@ class RayWalk {
     detail::RawArray<detail::StackEntry, traversal_stack_size(W)> stack;
     detail::RawArray<detail::ChildFrame, traversal_stack_size(W)> frames;
   };
-  explicit RayWalk(Arrays& a) : a_(&a) {}
-
-  /// Ray r (which must outlive the walk) toward `hit`; false when it has
-  /// nothing to visit.
-  [[gnu::always_inline]] bool start(const Context& ctx, const RayPrecomp& r, Hit& hit) {
+  /// Ray r toward `hit`, its stacks in `a` (all three must outlive the
+  /// walk); false when it has nothing to visit.
+  [[gnu::always_inline]] bool start(const Context& ctx, Arrays& a, const RayPrecomp& r, Hit& hit) {
     const BvhOf<W>& bvh = ctx.bvh;
     if (bvh.root.is_empty() || !r.valid()) return false;
+    a_ = &a;
     bvh_ = &bvh;
     quant_obb_ = ctx.quant_obb;
     r_ = &r;
@@ -106,20 +105,20 @@ class RayWalk {
     using namespace detail;
     const BvhOf<W>& bvh = *bvh_;
     const RayPrecomp& r = *r_;
-    detail::Found<W>& f_ = a_->f;
-    auto& stack_ = a_->stack;
-    auto& frames_ = a_->frames;
+    detail::Found<W>& found = a_->f;
+    auto& stack = a_->stack;
+    auto& frames = a_->frames;
     // Found child c pushed (its lines asked for at once), or visited next.
     auto push = [&](int c) __attribute__((always_inline)) {
-      ctx.prefetch_node(f_.ref[c]);
-      if (needs_frame(f_.ref[c])) frames_.put(sp_, f_.frame[c]);
-      stack_.put(sp_++, {f_.ref[c], f_.entry[c]});
+      ctx.prefetch_node(found.ref[c]);
+      if (needs_frame(found.ref[c])) frames.put(sp_, found.frame[c]);
+      stack.put(sp_++, {found.ref[c], found.entry[c]});
     };
     auto go_to = [&](int c) __attribute__((always_inline)) {
-      ref_ = f_.ref[c];
-      if (needs_frame(ref_)) frame_ = f_.frame[c];
+      ref_ = found.ref[c];
+      if (needs_frame(ref_)) frame_ = found.frame[c];
     };
-    f_.n = 0;
+    found.n = 0;
     const float tfar = std::min(r.ray.tfar, hit_->t);
     // On the type's low two bits: obb4 (5) goes with obb (1), quant_framed
     // (6) with quant (2), and a reference here is never empty (4), so four
@@ -130,17 +129,17 @@ class RayWalk {
     switch (NodeType(ref_.bits & 3u)) {
       case NodeType::aabb:
         if constexpr (Count) ++counters.visits_aabb;
-        visit_aabb<Simd, Quant, Leaf>(bvh.aabb_nodes[ref_.index()], r, tfar, f_);
+        visit_aabb<Simd, Quant, Leaf>(bvh.aabb_nodes[ref_.index()], r, tfar, found);
         break;
       case NodeType::quant:
         if constexpr (Count) ++counters.visits_quant;
-        visit_quant<Simd, Quant, Leaf>(bvh, ref_, frame_, r, tfar, f_);
+        visit_quant<Simd, Quant, Leaf>(bvh, ref_, frame_, r, tfar, found);
         break;
       case NodeType::obb:
         if constexpr (Count) ++counters.visits_obb;
-        if (W == 8 && ref_.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref_.index()], r, tfar, f_);
-        else if (quant_obb_) visit_quant_obb<Simd, Leaf>(bvh.quant_obb_nodes[ref_.index()], r, tfar, f_);
-        else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref_.index()], r, tfar, f_);
+        if (W == 8 && ref_.type() == NodeType::obb4) visit_obb<Simd, Leaf>(bvh.obb4_nodes[ref_.index()], r, tfar, found);
+        else if (quant_obb_) visit_quant_obb<Simd, Leaf>(bvh.quant_obb_nodes[ref_.index()], r, tfar, found);
+        else visit_obb<Simd, Leaf>(bvh.obb_nodes[ref_.index()], r, tfar, found);
         break;
       case NodeType::leaf:
         ctx.visit_leaf(ref_, frame_, r, tfar, *hit_, counters);
@@ -148,15 +147,15 @@ class RayWalk {
       default:
         break;
     }
-    if (!order_children(f_, push, go_to)) {
+    if (!order_children(found, push, go_to)) {
       // Pop the next node the ray can still reach before its closest hit.
       for (;;) {
         if (sp_ == 0) return false;
-        const StackEntry& e = stack_[--sp_];
+        const StackEntry& e = stack[--sp_];
         if (e.entry <= std::min(r.ray.tfar, hit_->t)) break;
       }
-      ref_ = stack_[sp_].ref;
-      if (needs_frame(ref_)) frame_ = frames_[sp_];
+      ref_ = stack[sp_].ref;
+      if (needs_frame(ref_)) frame_ = frames[sp_];
     }
     if constexpr (Ahead) ctx.prefetch_node(ref_);
     return true;
@@ -177,7 +176,7 @@ class RayWalk {
   NodeRef ref_;                ///< the node visited next
   detail::ChildFrame frame_;   ///< its frame, if it needs one
   int sp_ = 0;
-  Arrays* a_;
+  Arrays* a_ = nullptr;
 };
 
 /// One ray's closest hit, its visits one after another.
@@ -186,8 +185,8 @@ void traverse_as(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, const 
                  TraversalCounters& counters) {
   using Walk = RayWalk<W, Count, Simd, Quant, Leaf, Cull>;
   typename Walk::Arrays arrays;
-  Walk walk(arrays);
-  if (!walk.start(ctx, r, hit)) return;
+  Walk walk;
+  if (!walk.start(ctx, arrays, r, hit)) return;
   while (walk.template step<false>(ctx, counters)) {
   }
 }
@@ -207,9 +206,7 @@ void traverse_in_turn(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, s
   assert(in_turn >= 1 && in_turn <= kMaxRaysInTurn && rays.size() == hits.size());
   using Walk = RayWalk<W, Count, Simd, Quant, Leaf, Cull>;
   typename Walk::Arrays arrays[kMaxRaysInTurn];
-  Walk walk[kMaxRaysInTurn] = {Walk(arrays[0]), Walk(arrays[1]), Walk(arrays[2]), Walk(arrays[3]),
-                               Walk(arrays[4]), Walk(arrays[5]), Walk(arrays[6]), Walk(arrays[7])};
-  static_assert(kMaxRaysInTurn == 8);
+  Walk walk[kMaxRaysInTurn];
   detail::RawArray<RayPrecomp, kMaxRaysInTurn> ray;
   size_t next = 0;
   // Slot s starts the next ray that has anything to visit; false when none is left.
@@ -218,7 +215,7 @@ void traverse_in_turn(const TraversalContext<W, Count, Simd, Leaf, Cull>& ctx, s
       const size_t i = next++;
       hits[i] = Hit{};
       ray.put(s, RayPrecomp(rays[i]));
-      if (walk[s].start(ctx, ray[s], hits[i])) return true;
+      if (walk[s].start(ctx, arrays[s], ray[s], hits[i])) return true;
     }
     return false;
   };
