@@ -18,6 +18,7 @@
    model, θ and ray kind): reported as the smallest ratio per variant, each ratio the median of
    the pass-by-pass ratios (repetition i at each thread count, timed one after the other).
 6. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind (issue #7).
+1b. Where the run has embree with 8-ray packets (option packets), target 1's choices against it.
    In 1, 2 and 6 every row of a variant counts, whatever its label: a run may hold it at several
    leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
    nodes (option width = 8), our extensions of the paper's layout, and the best configuration is
@@ -182,6 +183,39 @@ def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, 
                         f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
                         f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)}{_spread(q, QUANT_OVER_EMBREE)} "
                         f"(target {QUANT_OVER_EMBREE}x)"))
+    return out
+
+
+def _packets(runs_t: pd.DataFrame, m: str, kind: str) -> pd.Series | None:
+    """Embree's row tracing 8-ray packets (rtcIntersect8; option packets) on m, or None."""
+    sel = runs_t[(runs_t["model"] == m) & (runs_t["ray_kind"] == kind) & (runs_t["base_variant"] == EMBREE)]
+    sel = sel[sel["options"].fillna("").astype(str).str.replace(" ", "").str.contains('"packets":true', regex=False)]
+    return None if sel.empty else sel.iloc[0]
+
+
+def target1_packets(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    """Target 1's choices against embree's 8-ray packets, where the run has such a row: ours may
+    trace several rays in turn (option rays_in_turn), and the packets are embree's way of taking
+    several rays at once. The ratio of the two rows' medians (embree's single rays are the ones
+    timed beside each pass)."""
+    out = []
+    for m in models:
+        for kind in RAY_KINDS:
+            p = _packets(runs_t, m, kind)
+            if p is None:
+                continue
+            try:
+                best = _best_quant(runs_t, m, kind, _mrps(runs_t, m, EMBREE, kind).iloc[0])
+            except Missing as err:
+                out.append((None, f"{m} {kind}: {err}"))
+                continue
+            if best is None:
+                continue
+            q = best[0]
+            r = q["mrps"] / p["mrps"]
+            out.append((r >= QUANT_OVER_EMBREE,
+                        f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS vs {p['variant']} "
+                        f"{p['mrps']:.2f} MRPS: {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
     return out
 
 
@@ -496,6 +530,8 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     sections = [
         (f"1. Speed at no more memory: Quant(Bθ), θ up to ∞ (Quant(B)), ≥ {QUANT_OVER_EMBREE}x embree within its memory "
          f"({threads} threads)", target1(runs_t, res.models)),
+        (f"1b. Target 1's choices against embree's 8-ray packets (rtcIntersect8; rows' medians, "
+         f"{threads} threads)", target1_packets(runs_t, res.models)),
         (f"2. Memory at no less speed: ≥ {SPEED_AT_LESS_MEMORY}x embree on both ray kinds in ≤ {MEMORY_SHARE}x "
          f"its memory ({threads} threads)", target2(runs_t, res.models)),
         ("3. The mechanism: L2 misses per ray ≤ embree's, incoherent rays (callgrind, one thread)",
@@ -524,6 +560,8 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
     lines += ["`bench.png` beside this file draws every row of ours per model at its memory and speed against "
               "embree's, the regions targets 1 and 2 ask for shaded.", ""]
     for title, checks in sections:
+        if not checks and title.startswith("1b."):
+            continue  # a run without embree's packets
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
         lines += [f"## {_verdict(overall)}: {title}", ""]

@@ -475,3 +475,23 @@ def test_a_run_without_embree_writes_the_summary_but_no_figure(tmp_path):
     paths = bench.run(load(synthetic.write(tmp_path / "run", variants=variants)), tmp_path / "out")
     assert [p.name for p in paths] == ["bench.md"]
     assert "CANNOT JUDGE" in paths[0].read_text()
+
+
+def test_target_1_is_also_taken_against_embrees_packets(tmp_path):
+    # embree again, tracing 8-ray packets, at 1.25x its single rays: target 1's choice (15 MRPS
+    # against 12) reads 1.00x against the packets' 15, in a section of its own.
+    import pandas as pd
+    run = synthetic.write(tmp_path / "run")
+    rows = pd.read_csv(run / "results.csv")
+    assert "1b." not in bench.report(load(run))  # no packets row, no section
+    extra = rows[rows["variant"] == "embree"].copy()
+    extra["variant"] = "embree-packets"
+    extra["options"] = '{"hair_accel": "default", "packets": true}'
+    extra["mrps"] *= 1.25
+    extra["seconds"] /= 1.25
+    pd.concat([rows, extra]).to_csv(run / "results.csv", index=False)
+    text = bench.report(load(run))
+    assert "## FAIL: 1b. Target 1's choices against embree's 8-ray packets" in text, text
+    assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS vs embree-packets 15.00 MRPS: 1.00x" in text, text
+    # The packets row is embree's, not a row of ours: target 1 still takes embree's single rays.
+    assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS (90.00 MB): 1.25x" in text
