@@ -36,12 +36,6 @@ for n, text in enumerate(open(source), 1):
         bounds.append((n, "setup"))
     elif "found.n = 0;" in text or "while (walk." in text:
         bounds.append((n, "dispatch"))
-    elif "visit_leaf.curves(" in text:
-        bounds.append((n, "leaf"))
-    elif "const float tfar = std::min(r.ray.tfar" in text:
-        bounds.append((n, "dispatch"))
-    elif "bool pop(" in text:
-        bounds.append((n, "order, push, pop"))
     elif "void traverse_in_turn(" in text:
         bounds.append((n, "in turn: slots"))
 def case_of(line):
@@ -61,12 +55,12 @@ def demangle(symbol):
 # The loop's pieces (core/bvh/traverse/): split by what they call, so that a node visit's
 # cost shows as its node test and a leaf's as its boxes and curve tests.
 LOOP_HELPERS = ("detail::visit_aabb", "detail::visit_quant", "detail::visit_quant_obb", "detail::visit_obb",
-                "detail::found_quant_children")
+                "detail::found_quant_children", "detail::LeafTest::operator")
 def is_walk(f):
     """A frame of the loop itself: traverse_as, traverse_in_turn or the walk they step."""
     return bool(f) and ("traverse_as" in f or "traverse_in_turn" in f or "RayWalk" in f)
 def in_loop(f):
-    return is_walk(f) or (bool(f) and (demangle(f) in LOOP_HELPERS or demangle(f).startswith("detail::LeafTest::")))
+    return is_walk(f) or (bool(f) and demangle(f) in LOOP_HELPERS)
 callee_of = {}
 for lo, hi in ranges:
     out = subprocess.run(["objdump", "-d", "-l", "--inlines", "--no-show-raw-insn", f"--start-address={lo:#x}",

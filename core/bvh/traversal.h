@@ -79,8 +79,8 @@ class RayWalk {
     detail::RawArray<detail::StackEntry, traversal_stack_size(W)> stack;
     detail::RawArray<detail::ChildFrame, traversal_stack_size(W)> frames;
   };
-  /// Ray r toward `hit`, its stacks in `a` (all three must outlive the
-  /// walk); false when it has nothing to visit.
+  /// Ray r toward `hit`, its found children and stacks in `a` (a, r, hit and
+  /// ctx.bvh must outlive the walk); false when it has nothing to visit.
   [[gnu::always_inline]] bool start(const Context& ctx, Arrays& a, const RayPrecomp& r, Hit& hit) {
     const BvhOf<W>& bvh = ctx.bvh;
     if (bvh.root.is_empty() || !r.valid()) return false;
