@@ -5,6 +5,9 @@
    fitted Quant(Bθ) builds to embree's memory or a share of it, fit_memory_of: embree, only those).
    θ → ∞ counts too: Quant(B) (quant-b, the input curves not pre-subdivided) in any configuration,
    for on straight real strands subdividing costs more than it culls.
+1b. Where the run also has embree tracing 8-ray packets (option packets), target 1's choices
+   against that row: the same >= 1.3x, on the ratio of the two rows' medians (embree's single
+   rays are the ones timed beside each pass).
 2. Memory at no less speed: on every model one configuration of ours (any variant, θ, leaf and
    width) within 0.7x embree's mem_total matches embree's MRPS (>= 1.0x) on both ray kinds.
 3. The mechanism: L2 misses per ray at or below embree's on the curly and fur models'
@@ -18,7 +21,6 @@
    model, θ and ray kind): reported as the smallest ratio per variant, each ratio the median of
    the pass-by-pass ratios (repetition i at each thread count, timed one after the other).
 6. Woop(B) reaches >= 0.8x embree's MRPS on every model and ray kind (issue #7).
-1b. Where the run has embree with 8-ray packets (option packets), target 1's choices against it.
    In 1, 2 and 6 every row of a variant counts, whatever its label: a run may hold it at several
    leaf sizes (variants[].leaf_size), with boxed leaves (option leaf = boxes or obbs) and 8-wide
    nodes (option width = 8), our extensions of the paper's layout, and the best configuration is
@@ -210,6 +212,7 @@ def target1_packets(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool 
                 out.append((None, f"{m} {kind}: {err}"))
                 continue
             if best is None:
+                out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's memory"))
                 continue
             q = best[0]
             r = q["mrps"] / p["mrps"]
@@ -561,7 +564,7 @@ def report(res: Results, cache: pd.DataFrame | None = None) -> str:
               "embree's, the regions targets 1 and 2 ask for shaded.", ""]
     for title, checks in sections:
         if not checks and title.startswith("1b."):
-            continue  # a run without embree's packets
+            continue  # no embree row with packets in the run
         oks = [None if ok is None else bool(ok) for ok, _ in checks]  # numpy bools are not False
         overall = None if not checks or all(o is None for o in oks) else all(o is not False for o in oks)
         lines += [f"## {_verdict(overall)}: {title}", ""]

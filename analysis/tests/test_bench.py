@@ -493,5 +493,6 @@ def test_target_1_is_also_taken_against_embrees_packets(tmp_path):
     text = bench.report(load(run))
     assert "## FAIL: 1b. Target 1's choices against embree's 8-ray packets" in text, text
     assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS vs embree-packets 15.00 MRPS: 1.00x" in text, text
-    # The packets row is embree's, not a row of ours: target 1 still takes embree's single rays.
+    # The packets row is embree's, not a row of ours: targets 1 and 6 still take embree's single rays.
     assert "curly-t coherent: quant-bt θ=0.06 15.00 MRPS (78.00 MB) vs embree 12.00 MRPS (90.00 MB): 1.25x" in text
+    assert "woop-b 9.00 MRPS vs embree 12.00 MRPS: 0.75x" in text
