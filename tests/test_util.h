@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bvh/traverse/counters.h"
 #include "core/curve/bezier.h"
 #include "core/math/random.h"
 #include "core/ray/ray.h"
@@ -82,6 +83,14 @@ inline ::testing::AssertionResult same_hits(const std::vector<Ray>& rays, const 
   }
   if (bad == 0) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << bad << " of " << rays.size() << " rays differ:\n" << msg.str();
+}
+
+/// Every counter's value in TraversalCounters::for_each's order, so that two
+/// traversals' counters compare (and print) as one vector.
+inline std::vector<uint64_t> counter_values(const TraversalCounters& c) {
+  std::vector<uint64_t> v;
+  c.for_each([&](const char*, uint64_t n) { v.push_back(n); });
+  return v;
 }
 
 }  // namespace hb::test

@@ -236,10 +236,8 @@ TEST_P(VariantTest, EqualsBruteForceAndHoldsInvariants) {
         std::optional<TraversalCounters> turn_counters = in_turn->trace_counted(rays, turn_counted);
         ASSERT_TRUE(turn_counters.has_value());
         EXPECT_TRUE(test::same_hits(rays, got, turn_counted, 0.0f)) << "rays in turn, counted, give other hits";
-        std::vector<uint64_t> one, three;
-        counters->for_each([&](const char*, uint64_t n) { one.push_back(n); });
-        turn_counters->for_each([&](const char*, uint64_t n) { three.push_back(n); });
-        EXPECT_EQ(one, three) << "rays in turn make other visits, " << kind;
+        EXPECT_EQ(test::counter_values(*counters), test::counter_values(*turn_counters))
+            << "rays in turn make other visits, " << kind;
       }
       EXPECT_GT(counters->visits_leaf, 0u);
       EXPECT_LE(counters->visits_leaf * p.leaf_size, counters->segment_tests * p.leaf_size * p.leaf_size);

@@ -39,13 +39,6 @@ bool same_bits(const Hit& a, const Hit& b) {
   return std::memcmp(&a.t, &b.t, sizeof a.t) == 0 && a.curve == b.curve && std::memcmp(&a.u, &b.u, sizeof a.u) == 0;
 }
 
-void expect_same_counters(const TraversalCounters& a, const TraversalCounters& b, const std::string& what) {
-  std::vector<uint64_t> va, vb;
-  a.for_each([&](const char*, uint64_t v) { va.push_back(v); });
-  b.for_each([&](const char*, uint64_t v) { vb.push_back(v); });
-  EXPECT_EQ(va, vb) << what;
-}
-
 // Two layouts' kernels only (a dispatch on the layout would compile every
 // one's, for minutes under the sanitizers).
 template <QuantFrames Quant>
@@ -59,11 +52,12 @@ void check_every_span_length() {
   rays[6].tnear = 10.0f;  // tnear > tfar: refused at its start too
   rays[6].tfar = 1.0f;
   const Ctx ctx(bvh);
+  // Each ray alone: its hit, and its counters.
   std::vector<Hit> alone(rays.size());
-  TraversalCounters alone_counters;
+  std::vector<TraversalCounters> alone_counters(rays.size());
   unsigned hits = 0;
   for (size_t i = 0; i < rays.size(); ++i) {
-    traverse_as<W, true, true, Quant, LeafLayout::refs>(ctx, RayPrecomp(rays[i]), alone[i], alone_counters);
+    traverse_as<W, true, true, Quant, LeafLayout::refs>(ctx, RayPrecomp(rays[i]), alone[i], alone_counters[i]);
     hits += alone[i].valid();
   }
   ASSERT_GT(hits, 30u) << "the rays must hit something for the test to say anything";
@@ -72,10 +66,7 @@ void check_every_span_length() {
   // 300 rays (more than a tile's kTileRays), 5 (fewer than the walks), 1 and 0.
   for (const size_t n : {rays.size(), size_t(5), size_t(1), size_t(0)}) {
     TraversalCounters want;
-    for (size_t i = 0; i < n; ++i) {
-      Hit h;
-      traverse_as<W, true, true, Quant, LeafLayout::refs>(ctx, RayPrecomp(rays[i]), h, want);
-    }
+    for (size_t i = 0; i < n; ++i) want += alone_counters[i];
     for (int k = 1; k <= kMaxRaysInTurn; ++k) {
       const std::string what = std::to_string(n) + " rays, " + std::to_string(k) + " in turn";
       std::vector<Hit> got(n, Hit{0.5f, 7, 0.5f});  // stale hits: each ray must start from none
@@ -83,7 +74,7 @@ void check_every_span_length() {
       traverse_in_turn<W, true, true, Quant, LeafLayout::refs>(
           ctx, std::span<const Ray>(rays.data(), n), std::span<Hit>(got), k, counters);
       for (size_t i = 0; i < n; ++i) EXPECT_TRUE(same_bits(got[i], alone[i])) << what << ": ray " << i;
-      expect_same_counters(counters, want, what);
+      EXPECT_EQ(test::counter_values(counters), test::counter_values(want)) << what;
     }
   }
 }
