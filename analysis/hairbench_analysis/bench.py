@@ -166,25 +166,33 @@ def _best_woop(runs_t: pd.DataFrame, m: str, kind: str, e: pd.Series) -> tuple[p
     return _best_over_embree(_mrps(runs_t, m, WOOP_B, kind, by="base_variant"), e)
 
 
-def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
-    out = []
+def _target1_choices(runs_t: pd.DataFrame, models: list[str]):
+    """Per model and ray kind, target 1's choice: (m, kind, embree's row, _best_quant's result,
+    None), or (m, kind, None, None, the Missing error) where a row it needs is missing."""
     for m in models:
         for kind in RAY_KINDS:
             try:
                 e = _mrps(runs_t, m, EMBREE, kind).iloc[0]
-                best = _best_quant(runs_t, m, kind, e)
+                yield m, kind, e, _best_quant(runs_t, m, kind, e), None
             except Missing as err:
-                out.append((None, f"{m} {kind}: {err}"))
-                continue
-            if best is None:
-                out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's {e['mem_total'] / 1e6:.2f} MB"))
-                continue
-            q, r, against = best
-            out.append((r >= QUANT_OVER_EMBREE,
-                        f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS "
-                        f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
-                        f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)}{_spread(q, QUANT_OVER_EMBREE)} "
-                        f"(target {QUANT_OVER_EMBREE}x)"))
+                yield m, kind, None, None, err
+
+
+def target1(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool | None, str]]:
+    out = []
+    for m, kind, e, best, err in _target1_choices(runs_t, models):
+        if err is not None:
+            out.append((None, f"{m} {kind}: {err}"))
+            continue
+        if best is None:
+            out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's {e['mem_total'] / 1e6:.2f} MB"))
+            continue
+        q, r, against = best
+        out.append((r >= QUANT_OVER_EMBREE,
+                    f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS "
+                    f"({q['mem_total'] / 1e6:.2f} MB) vs {against} "
+                    f"({e['mem_total'] / 1e6:.2f} MB): {_times(r, QUANT_OVER_EMBREE)}{_spread(q, QUANT_OVER_EMBREE)} "
+                    f"(target {QUANT_OVER_EMBREE}x)"))
     return out
 
 
@@ -201,24 +209,21 @@ def target1_packets(runs_t: pd.DataFrame, models: list[str]) -> list[tuple[bool 
     several rays at once. The ratio of the two rows' medians (embree's single rays are the ones
     timed beside each pass)."""
     out = []
-    for m in models:
-        for kind in RAY_KINDS:
-            p = _packets(runs_t, m, kind)
-            if p is None:
-                continue
-            try:
-                best = _best_quant(runs_t, m, kind, _mrps(runs_t, m, EMBREE, kind).iloc[0])
-            except Missing as err:
-                out.append((None, f"{m} {kind}: {err}"))
-                continue
-            if best is None:
-                out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's memory"))
-                continue
-            q = best[0]
-            r = q["mrps"] / p["mrps"]
-            out.append((r >= QUANT_OVER_EMBREE,
-                        f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS vs {p['variant']} "
-                        f"{p['mrps']:.2f} MRPS: {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
+    for m, kind, _, best, err in _target1_choices(runs_t, models):
+        p = _packets(runs_t, m, kind)
+        if p is None:
+            continue
+        if err is not None:
+            out.append((None, f"{m} {kind}: {err}"))
+            continue
+        if best is None:
+            out.append((False, f"{m} {kind}: no θ of {QUANT_BT} within embree's memory"))
+            continue
+        q = best[0]
+        r = q["mrps"] / p["mrps"]
+        out.append((r >= QUANT_OVER_EMBREE,
+                    f"{m} {kind}: {_name(q)}{_theta(q)} {q['mrps']:.2f} MRPS vs {p['variant']} "
+                    f"{p['mrps']:.2f} MRPS: {_times(r, QUANT_OVER_EMBREE)} (target {QUANT_OVER_EMBREE}x)"))
     return out
 
 
